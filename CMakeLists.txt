@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(gaia VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# AVX2 + FMA + F16C baseline; wider ISAs are dispatched at run time where they pay.
+set(GAIA_ARCH_FLAGS -mavx2 -mfma -mf16c -mbmi2)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
+
+option(GAIA_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GAIA_BUILD_BENCH "Build the Google Benchmark suites" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(absl REQUIRED)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+# Debian's OpenImageIO CMake config points at missing files; pkg-config is reliable.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# Warnings apply to our targets only (not to third-party headers, included as SYSTEM).
+add_library(gaia_warnings INTERFACE)
+target_compile_options(gaia_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror=return-type)
+add_library(gaia_arch INTERFACE)
+target_compile_options(gaia_arch INTERFACE ${GAIA_ARCH_FLAGS})
+
+add_subdirectory(core)
+add_subdirectory(tools)
+
+if(GAIA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(GAIA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

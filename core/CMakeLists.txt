@@ -1,0 +1,9 @@
+# gaia_core: everything numeric; no transport code.
+file(GLOB_RECURSE GAIA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(gaia_core STATIC ${GAIA_CORE_SOURCES})
+target_include_directories(gaia_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gaia_core
+  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
+         nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE PkgConfig::LIBZIP gaia_warnings gaia_arch)
+target_compile_options(gaia_core PUBLIC ${GAIA_ARCH_FLAGS})

@@ -1,0 +1,87 @@
+// File: procedural_mesh.h (internal to the procedural head)
+//
+// The neutral mesh of the procedural head before it becomes a HeadModel: vertices tagged with
+// the part they belong to and the facts the rig and blendshapes need (jaw weight, eyelid
+// closed position), triangles with per-corner UVs in named atlas islands, and the vertex sets
+// the joint regressor averages.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/util/math.h"
+
+namespace gaia::procedural {
+
+enum class Part : uint8_t {
+  kSkin, kLeftEyeball, kRightEyeball, kLeftEar, kRightEar, kMouthCavity, kUpperTeeth, kLowerTeeth
+};
+
+enum class Island : uint8_t {
+  kFace, kScalp, kNeck, kLeftEar, kRightEar, kLeftEyeball, kRightEyeball, kMouthCavity,
+  kUpperTeeth, kLowerTeeth, kCount
+};
+
+// Layout constants of the neutral head (metres).
+inline constexpr double kEyeX = 0.0315;         // |x| of the eyeball centres
+inline constexpr double kEyeCutY = 0.0295;      // row where the lids meet when closed
+inline constexpr double kEyeballRadius = 0.0125;
+inline constexpr double kCorneaBulge = 0.0008;
+inline constexpr double kAlmondHalfWidth = 0.0145;   // canthus to eyeball centre, in x
+inline constexpr double kUpperLidHeight = 0.0085;    // open upper margin above kEyeCutY
+inline constexpr double kLowerLidHeight = 0.0032;    // open lower margin below kEyeCutY
+inline constexpr double kMouthY = -0.040;            // lip line (the mouth slit row)
+inline constexpr double kMouthHalfWidth = 0.024;     // |x| of the lip corners
+inline constexpr double kNeckY = -0.104;             // face/scalp islands end, neck begins
+inline constexpr double kNeckBottomY = -0.22;
+
+struct VertexInfo {
+  Part part = Part::kSkin;
+  Vec3d p = Vec3d::Zero();           // neutral position
+  Vec3d lid_closed = Vec3d::Zero();  // position with the eyelid closed (lid vertices only)
+  int lid_eye = -1;                  // 0 left (+x), 1 right, −1 not an eyelid vertex
+  double jaw = 0.0;                  // LBS weight of the jaw joint
+  double front = 0.0;                // 1 on the front of the face, 0 at the sides and back
+};
+
+struct Mesh {
+  std::vector<VertexInfo> vertices;
+  std::vector<Eigen::Vector3i> faces;
+  std::vector<Eigen::Vector3i> uv_faces;
+  std::vector<Vec2d> uv;
+  std::vector<Island> face_island;
+  std::vector<int> root_ring, neck_ring, jaw_anchors;  // skin vertices the regressor averages
+  std::array<std::vector<int>, 2> eye_equator;          // eyeball rings through the centres
+  std::array<Vec3d, 2> eye_centre;                       // left, right
+  std::array<Vec3d, 2> ear_anchor;                       // where each ear meets the head
+  Vec3d upper_teeth_centre = Vec3d::Zero(), lower_teeth_centre = Vec3d::Zero();
+  std::vector<int> mouth_rim;                            // skin vertices around the slit
+  std::vector<double> mouth_rim_theta;                   // angle of each rim vertex (π left corner)
+
+  int AddVertex(const VertexInfo& v) {
+    vertices.push_back(v);
+    return static_cast<int>(vertices.size()) - 1;
+  }
+  // `local` in [0,1]² is placed inside the island's atlas rectangle.
+  int AddUv(Island island, Vec2d local);
+  void AddTriangle(Eigen::Vector3i v, Eigen::Vector3i t, Island island) {
+    faces.push_back(v);
+    uv_faces.push_back(t);
+    face_island.push_back(island);
+  }
+};
+
+// Atlas rectangle [u0, v0, u1, v1] of an island; the rectangles are pairwise disjoint.
+Eigen::Vector4d IslandRect(Island island);
+
+void BuildSkin(Mesh& mesh);        // first: defines eye centres, the mouth rim, ear anchors
+void BuildEyeballs(Mesh& mesh);
+void BuildEars(Mesh& mesh);
+void BuildMouth(Mesh& mesh);       // cavity behind the rim, upper and lower teeth
+
+// Gaussian bump exp(−½ Σ ((p − c)/s)²).
+inline double Bump(const Vec3d& p, const Vec3d& c, const Vec3d& s) {
+  return std::exp(-0.5 * ((p - c).cwiseQuotient(s)).squaredNorm());
+}
+
+}  // namespace gaia::procedural

@@ -1,0 +1,14 @@
+# One GoogleTest binary for all unit, golden and loader tests; ctest sees each test case.
+file(GLOB_RECURSE GAIA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+add_executable(gaia_tests ${GAIA_TEST_SOURCES})
+target_include_directories(gaia_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(gaia_tests PRIVATE gaia_core gaia_tool_lib GTest::gtest GTest::gtest_main
+                      GTest::gmock gaia_warnings)
+target_compile_definitions(gaia_tests PRIVATE
+  GAIA_PYTHON="/usr/bin/python3"
+  GAIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GAIA_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  GAIA_TOOL_BINARY="$<TARGET_FILE:gaia-tool>")
+add_dependencies(gaia_tests gaia-tool)
+include(GoogleTest)
+gtest_discover_tests(gaia_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

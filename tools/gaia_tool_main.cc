@@ -1,0 +1,103 @@
+// gaia-tool: offline commands over core/.
+//
+//   gaia-tool mesh --head-model procedural|FILE.npz --params PARAMS.json --out mesh.obj
+//   gaia-tool contact-sheet --head-model procedural|FILE.npz [--size 384] --out sheet.png
+//   gaia-tool export-head --head-model procedural --out head.npz
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "core/head/head_model_npz.h"
+#include "core/head/head_model_source.h"
+#include "core/head/lbs.h"
+#include "core/io/flame_params_json.h"
+#include "core/io/obj.h"
+#include "core/util/status_macros.h"
+#include "tools/head_preview.h"
+
+ABSL_FLAG(std::string, head_model, "procedural", "'procedural' or a converted FLAME .npz");
+ABSL_FLAG(std::string, params, "", "FLAME parameters JSON (mesh)");
+ABSL_FLAG(std::string, out, "", "output file");
+ABSL_FLAG(int, size, 384, "tile size in pixels (contact-sheet), 32..4096");
+
+namespace gaia {
+namespace {
+
+absl::Status RequireOut() {
+  if (absl::GetFlag(FLAGS_out).empty()) return absl::InvalidArgumentError("--out is required");
+  return absl::OkStatus();
+}
+
+absl::Status RunMesh() {
+  RETURN_IF_ERROR(RequireOut());
+  if (absl::GetFlag(FLAGS_params).empty()) return absl::InvalidArgumentError("--params is required");
+  ASSIGN_OR_RETURN(auto head, LoadHeadModel(absl::GetFlag(FLAGS_head_model)));
+  ASSIGN_OR_RETURN(FlameParams params, ReadFlameParamsJson(absl::GetFlag(FLAGS_params)));
+  RETURN_IF_ERROR(ValidateFlameParams(params, *head));
+  LbsEngine lbs(*head);
+  PosedHead posed;
+  lbs.Pose(params, posed);
+  return WriteObj(absl::GetFlag(FLAGS_out), posed.vertices, head->faces, head->uv, head->uv_faces);
+}
+
+absl::Status RunContactSheet() {
+  RETURN_IF_ERROR(RequireOut());
+  const int size = absl::GetFlag(FLAGS_size);
+  if (size < 32 || size > 4096) return absl::InvalidArgumentError("--size: must be in [32, 4096]");
+  ASSIGN_OR_RETURN(auto head, LoadHeadModel(absl::GetFlag(FLAGS_head_model)));
+  return WritePng(absl::GetFlag(FLAGS_out), RenderHeadContactSheet(*head, size));
+}
+
+absl::Status RunExportHead() {
+  RETURN_IF_ERROR(RequireOut());
+  ASSIGN_OR_RETURN(auto head, LoadHeadModel(absl::GetFlag(FLAGS_head_model)));
+  return SaveHeadModelNpz(*head, absl::GetFlag(FLAGS_out));
+}
+
+absl::Status Run(const std::vector<char*>& args) {
+  if (args.size() != 2) {
+    return absl::InvalidArgumentError("expected one command: mesh, contact-sheet or export-head");
+  }
+  const std::string command = args[1];
+  if (command == "mesh") return RunMesh();
+  if (command == "contact-sheet") return RunContactSheet();
+  if (command == "export-head") return RunExportHead();
+  return absl::InvalidArgumentError("unknown command '" + command +
+                                    "' (expected mesh, contact-sheet or export-head)");
+}
+
+// The command lines spell flags with dashes (--head-model); Abseil names them with underscores.
+std::vector<std::string> DashesToUnderscores(int argc, char** argv) {
+  std::vector<std::string> args(argv, argv + argc);
+  for (std::string& a : args) {
+    if (a.rfind("--", 0) != 0) continue;
+    const size_t end = std::min(a.find('='), a.size());
+    std::replace(a.begin() + 2, a.begin() + static_cast<std::ptrdiff_t>(end), '-', '_');
+  }
+  return args;
+}
+
+}  // namespace
+}  // namespace gaia
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "gaia-tool mesh --head-model procedural|FILE.npz --params PARAMS.json --out mesh.obj\n"
+      "gaia-tool contact-sheet --head-model procedural|FILE.npz [--size 384] --out sheet.png\n"
+      "gaia-tool export-head --head-model procedural --out head.npz");
+  std::vector<std::string> normalized = gaia::DashesToUnderscores(argc, argv);
+  std::vector<char*> pointers;
+  for (std::string& a : normalized) pointers.push_back(a.data());
+  const std::vector<char*> args =
+      absl::ParseCommandLine(static_cast<int>(pointers.size()), pointers.data());
+  const absl::Status status = gaia::Run(args);
+  if (!status.ok()) {
+    std::fprintf(stderr, "gaia-tool: %s\n", std::string(status.message()).c_str());
+    return 2;
+  }
+  return 0;
+}
