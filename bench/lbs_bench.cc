@@ -59,11 +59,11 @@ FlameParams FullFrame(uint64_t seed) {
   return p;
 }
 
-// Every frame has a new β: the whole 400-component blend is recomputed.
-void BM_LbsFullFrame(benchmark::State& state, const HeadModel& model) {
+// Poses alternating frames a, b, a, b, ...
+void AlternateFrames(benchmark::State& state, const HeadModel& model, const FlameParams& a,
+                     const FlameParams& b) {
   LbsEngine lbs(model);
   PosedHead out;
-  FlameParams a = FullFrame(1), b = FullFrame(2);
   bool flip = false;
   for (auto _ : state) {
     lbs.Pose(flip ? a : b, out);
@@ -73,19 +73,16 @@ void BM_LbsFullFrame(benchmark::State& state, const HeadModel& model) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// Every frame has a new β: the whole 400-component blend is recomputed.
+void BM_LbsFullFrame(benchmark::State& state, const HeadModel& model) {
+  AlternateFrames(state, model, FullFrame(1), FullFrame(2));
+}
+
 // Streaming: β fixed (the identity part is cached), ψ and pose change every frame.
 void BM_LbsStreamingFrame(benchmark::State& state, const HeadModel& model) {
-  LbsEngine lbs(model);
-  PosedHead out;
-  FlameParams a = FullFrame(1), b = FullFrame(2);
-  b.shape = a.shape;
-  bool flip = false;
-  for (auto _ : state) {
-    lbs.Pose(flip ? a : b, out);
-    flip = !flip;
-    benchmark::DoNotOptimize(out.vertices.data());
-  }
-  state.SetItemsProcessed(state.iterations());
+  FlameParams b = FullFrame(2);
+  b.shape = FullFrame(1).shape;
+  AlternateFrames(state, model, FullFrame(1), b);
 }
 
 void BM_LbsReference(benchmark::State& state, const HeadModel& model) {

@@ -217,7 +217,8 @@ std::vector<std::string> Npz::Keys() const {
 
 void Npz::Set(std::string key, NpyArray array) { arrays_[std::move(key)] = std::move(array); }
 
-absl::StatusOr<std::vector<float>> Npz::ReadFloats(std::string_view key,
+template <typename T>
+absl::StatusOr<std::vector<T>> Npz::ReadFloatingAs(std::string_view key,
                                                    const std::vector<int64_t>& expected_shape,
                                                    std::vector<int64_t>* actual_shape) const {
   ASSIGN_OR_RETURN(const NpyArray* a, Get(key));
@@ -225,22 +226,21 @@ absl::StatusOr<std::vector<float>> Npz::ReadFloats(std::string_view key,
     return Mismatch(key, expected_shape, "float32/float64", *a);
   }
   RETURN_IF_ERROR(CheckConsistent(key, *a));
-  ASSIGN_OR_RETURN(std::vector<float> out, ReadFloating<float>(key, *a));
+  ASSIGN_OR_RETURN(std::vector<T> out, ReadFloating<T>(key, *a));
   if (actual_shape != nullptr) *actual_shape = a->shape;
   return out;
+}
+
+absl::StatusOr<std::vector<float>> Npz::ReadFloats(std::string_view key,
+                                                   const std::vector<int64_t>& expected_shape,
+                                                   std::vector<int64_t>* actual_shape) const {
+  return ReadFloatingAs<float>(key, expected_shape, actual_shape);
 }
 
 absl::StatusOr<std::vector<double>> Npz::ReadDoubles(std::string_view key,
                                                      const std::vector<int64_t>& expected_shape,
                                                      std::vector<int64_t>* actual_shape) const {
-  ASSIGN_OR_RETURN(const NpyArray* a, Get(key));
-  if (!IsFloat(a->dtype) || !ShapeMatches(a->shape, expected_shape)) {
-    return Mismatch(key, expected_shape, "float32/float64", *a);
-  }
-  RETURN_IF_ERROR(CheckConsistent(key, *a));
-  ASSIGN_OR_RETURN(std::vector<double> out, ReadFloating<double>(key, *a));
-  if (actual_shape != nullptr) *actual_shape = a->shape;
-  return out;
+  return ReadFloatingAs<double>(key, expected_shape, actual_shape);
 }
 
 absl::StatusOr<std::vector<int64_t>> Npz::ReadInts(std::string_view key,

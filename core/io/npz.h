@@ -59,6 +59,10 @@ class Npz {
   absl::StatusOr<double> ReadScalar(std::string_view key) const;
 
  private:
+  template <typename T>
+  absl::StatusOr<std::vector<T>> ReadFloatingAs(std::string_view key,
+                                                const std::vector<int64_t>& expected_shape,
+                                                std::vector<int64_t>* actual_shape) const;
   std::map<std::string, NpyArray, std::less<>> arrays_;
 };
 

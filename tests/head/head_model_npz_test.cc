@@ -22,6 +22,7 @@
 #include "core/util/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/test_util.h"
 
 namespace gaia {
 namespace {
@@ -34,14 +35,6 @@ constexpr int kT = 10;
 constexpr int kShape = 3;
 constexpr int kExpr = 2;
 
-std::filesystem::path ScratchDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::path(GAIA_TEST_TMPDIR) /
-                                    (std::string(info->test_suite_name()) + "." + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 // A small valid model with random values (weights and J_regressor rows normalized).
 HeadModel MakeSmallModel(uint64_t seed, bool eyelids = true) {

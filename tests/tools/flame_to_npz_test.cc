@@ -124,7 +124,7 @@ TEST(FlameToNpz, BadInputExitsWithStatus2NamingTheKey) {
     std::ofstream(dir / "make_bad.py") << script;
   }
   std::string log;
-  ASSERT_EQ(RunPython("\"" + (dir / "make_bad.py").string() + "\"", dir / "make.log", &log), 0) << log;
+  ASSERT_EQ(RunPython(absl::StrFormat("\"%s\"", (dir / "make_bad.py").string()), dir / "make.log", &log), 0) << log;
   const int rc = RunPython(
       absl::StrFormat("\"%s/tools/flame_to_npz.py\" \"%s\" --uv \"%s\" --out \"%s\"", GAIA_SOURCE_DIR,
                       (dir / "bad.pkl").string(), (dir / "t.obj").string(), (dir / "out.npz").string()),
