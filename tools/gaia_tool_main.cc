@@ -3,6 +3,8 @@
 //   gaia-tool mesh --head-model procedural|FILE.npz --params PARAMS.json --out mesh.obj
 //   gaia-tool contact-sheet --head-model procedural|FILE.npz [--size 384] --out sheet.png
 //   gaia-tool export-head --head-model procedural --out head.npz
+//   gaia-tool render-ply SCENE.ply|SCENE.splat --camera CAM.json [--background r,g,b]
+//                        [--sh-degree D] [--repeat N] --out OUT.png
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -18,11 +20,16 @@
 #include "core/io/obj.h"
 #include "core/util/status_macros.h"
 #include "tools/head_preview.h"
+#include "tools/render_ply_command.h"
 
 ABSL_FLAG(std::string, head_model, "procedural", "'procedural' or a converted FLAME .npz");
 ABSL_FLAG(std::string, params, "", "FLAME parameters JSON (mesh)");
 ABSL_FLAG(std::string, out, "", "output file");
 ABSL_FLAG(int, size, 384, "tile size in pixels (contact-sheet), 32..4096");
+ABSL_FLAG(std::string, camera, "", "camera JSON (render-ply)");
+ABSL_FLAG(std::string, background, "1,1,1", "background colour r,g,b (render-ply)");
+ABSL_FLAG(int, sh_degree, -1, "SH degree to render, 0..3; default the scene's (render-ply)");
+ABSL_FLAG(int, repeat, 1, "render N times and report the median time, 1..10000 (render-ply)");
 
 namespace gaia {
 namespace {
@@ -58,16 +65,37 @@ absl::Status RunExportHead() {
   return SaveHeadModelNpz(*head, absl::GetFlag(FLAGS_out));
 }
 
+absl::Status RunRenderPlyCommand(const std::vector<char*>& args) {
+  if (args.size() != 3) {
+    return absl::InvalidArgumentError(
+        "render-ply: expected exactly one SCENE.ply or SCENE.splat argument");
+  }
+  RenderPlyOptions options;
+  options.scene_path = args[2];
+  options.camera_path = absl::GetFlag(FLAGS_camera);
+  options.out_path = absl::GetFlag(FLAGS_out);
+  options.background = absl::GetFlag(FLAGS_background);
+  options.sh_degree = absl::GetFlag(FLAGS_sh_degree);
+  options.repeat = absl::GetFlag(FLAGS_repeat);
+  ASSIGN_OR_RETURN(const RenderPlyResult result, RunRenderPly(options));
+  std::printf("median_ms_per_frame=%.3f\n", result.median_ms_per_frame);
+  std::printf("frames=%d gaussians=%d size=%dx%d kernel=%s\n", result.frames, result.gaussians,
+              result.width, result.height, result.kernel.c_str());
+  return absl::OkStatus();
+}
+
 absl::Status Run(const std::vector<char*>& args) {
+  if (args.size() >= 2 && std::string(args[1]) == "render-ply") return RunRenderPlyCommand(args);
   if (args.size() != 2) {
-    return absl::InvalidArgumentError("expected one command: mesh, contact-sheet or export-head");
+    return absl::InvalidArgumentError(
+        "expected one command: mesh, contact-sheet, export-head or render-ply");
   }
   const std::string command = args[1];
   if (command == "mesh") return RunMesh();
   if (command == "contact-sheet") return RunContactSheet();
   if (command == "export-head") return RunExportHead();
   return absl::InvalidArgumentError("unknown command '" + command +
-                                    "' (expected mesh, contact-sheet or export-head)");
+                                    "' (expected mesh, contact-sheet, export-head or render-ply)");
 }
 
 // The command lines spell flags with dashes (--head-model); Abseil names them with underscores.
@@ -88,7 +116,9 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "gaia-tool mesh --head-model procedural|FILE.npz --params PARAMS.json --out mesh.obj\n"
       "gaia-tool contact-sheet --head-model procedural|FILE.npz [--size 384] --out sheet.png\n"
-      "gaia-tool export-head --head-model procedural --out head.npz");
+      "gaia-tool export-head --head-model procedural --out head.npz\n"
+      "gaia-tool render-ply SCENE.ply|SCENE.splat --camera CAM.json [--background r,g,b] "
+      "[--sh-degree D] [--repeat N] --out OUT.png");
   std::vector<std::string> normalized = gaia::DashesToUnderscores(argc, argv);
   std::vector<char*> pointers;
   for (std::string& a : normalized) pointers.push_back(a.data());

@@ -33,6 +33,8 @@ bool IsLinearColorSpaceName(std::string name) {
          name == "acescg" || name == "aces";
 }
 
+absl::Status WritePng8(const std::string& path, const RgbImage& image, bool srgb_encode);
+
 }  // namespace
 
 RgbImage MakeRgbImage(int width, int height, const Vec3f& fill) {
@@ -60,6 +62,17 @@ float SrgbToLinear(float encoded) {
 }
 
 absl::Status WritePng(const std::string& path, const RgbImage& image) {
+  return WritePng8(path, image, /*srgb_encode=*/true);
+}
+
+absl::Status WritePngDisplay(const std::string& path, const RgbImage& image) {
+  return WritePng8(path, image, /*srgb_encode=*/false);
+}
+
+namespace {
+
+// Both PNG writers: clamp to [0, 1] (NaN → 0), optionally sRGB-encode, round to 8 bits.
+absl::Status WritePng8(const std::string& path, const RgbImage& image, bool srgb_encode) {
   if (!EndsWithPngExtension(path)) {
     return absl::InvalidArgumentError(absl::StrCat("WritePng: '", path, "' does not end in .png"));
   }
@@ -73,7 +86,8 @@ absl::Status WritePng(const std::string& path, const RgbImage& image) {
   for (size_t i = 0; i < bytes.size(); ++i) {
     const float v = image.rgb[i];
     const float clamped = std::isnan(v) ? 0.0f : Clamp(v, 0.0f, 1.0f);
-    bytes[i] = static_cast<uint8_t>(std::lround(LinearToSrgb(clamped) * 255.0f));
+    bytes[i] = static_cast<uint8_t>(
+        std::lround((srgb_encode ? LinearToSrgb(clamped) : clamped) * 255.0f));
   }
   std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path);
   if (!out) {
@@ -97,6 +111,8 @@ absl::Status WritePng(const std::string& path, const RgbImage& image) {
   }
   return absl::OkStatus();
 }
+
+}  // namespace
 
 absl::StatusOr<RgbImage> ReadImage(const std::string& path) {
   std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);

@@ -46,6 +46,11 @@ float SrgbToLinear(float encoded);
 // clamped to [0, 1] before encoding; NaN writes 0. Errors name the path.
 absl::Status WritePng(const std::string& path, const RgbImage& image);
 
+// Like WritePng, for values that are already display-referred (sRGB-encoded, e.g. a 3DGS
+// render): clamped to [0, 1] (NaN → 0) and rounded to 8 bits as they are, with no transfer
+// function applied. The file is tagged sRGB, so ReadImage decodes it to linear.
+absl::Status WritePngDisplay(const std::string& path, const RgbImage& image);
+
 // Reads any image OpenImageIO can read into linear float RGB. Integer-typed files (8/16-bit PNG,
 // JPEG, ...) are sRGB-decoded unless the file declares a linear colour space; float files (EXR,
 // HDR) are taken as linear. One channel is replicated to grey; alpha and extra channels are

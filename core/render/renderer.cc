@@ -1,0 +1,91 @@
+// Renderer: preprocess (parallel over Gaussians) → bin (one radix sort by depth, scatter into
+// tile lists) → raster (parallel over tiles, dynamic scheduling, SIMD kernel). Every buffer is
+// owned here and reused: a steady-state frame allocates nothing.
+#include "core/render/renderer.h"
+
+#include <chrono>
+
+#include "core/render/internal/bin.h"
+#include "core/render/internal/preprocess.h"
+#include "core/render/internal/raster.h"
+#include "core/util/parallel.h"
+
+namespace gaia {
+
+using render_internal::kTileSize;
+
+struct Renderer::Impl {
+  Impl(int threads, RasterKernel choice) : pool(threads), scratch(pool.num_threads()) {
+    const bool avx512 = choice != RasterKernel::kAvx2 && render_internal::CpuHasAvx512();
+    kernel = avx512 ? render_internal::RasterTileAvx512() : render_internal::RasterTileAvx2();
+    kernel_name = avx512 ? "avx512" : "avx2";
+  }
+
+  ThreadPool pool;
+  // Two sets of per-frame buffers, used alternately: rewriting the records the previous frame's
+  // raster just read on both cores ran the preprocess at 11.4 ms instead of 7.2 ms (262K splats,
+  // 2 threads), the cost of taking back cache lines both cores hold.
+  struct FrameBuffers {
+    render_internal::ProjectedSplats splats;
+    render_internal::BinScratch bin;
+    render_internal::TileLists lists;
+  };
+  FrameBuffers buffers[2];
+  int frame = 0;
+  std::vector<render_internal::RasterScratch> scratch;  // one per worker
+  render_internal::RasterTileFn kernel;
+  const char* kernel_name;
+};
+
+Renderer::Renderer(int num_threads, RasterKernel kernel)
+    : impl_(std::make_unique<Impl>(num_threads, kernel)) {}
+Renderer::~Renderer() = default;
+
+const char* Renderer::kernel_name() const { return impl_->kernel_name; }
+
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void Renderer::Render(const GaussianCloud& cloud, const Camera& camera, const RenderOptions& options,
+                      RenderOutput& out) {
+  Impl& m = *impl_;
+  const int n = cloud.size();
+  const int tiles_x = (camera.width + kTileSize - 1) / kTileSize;
+  const int tiles_y = (camera.height + kTileSize - 1) / kTileSize;
+  out.Resize(camera.width, camera.height, options.depth);
+
+  Impl::FrameBuffers& buf = m.buffers[m.frame++ & 1];
+  render_internal::ProjectedSplats& splats = buf.splats;
+  auto start = std::chrono::steady_clock::now();
+  splats.Resize(n);
+  constexpr int kChunk = 4096;
+  m.pool.ParallelFor((n + kChunk - 1) / kChunk, [&](int c, int) {
+    render_internal::PreprocessRange(cloud, camera, options, c * kChunk, std::min(n, (c + 1) * kChunk),
+                                     splats);
+  });
+  stats_.preprocess_ms = MsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  render_internal::BinSplats(splats, n, tiles_x, tiles_y, m.pool, buf.bin, buf.lists);
+  stats_.sort_ms = MsSince(start);
+  stats_.visible = static_cast<int64_t>(buf.bin.order.size());
+  stats_.instances = static_cast<int64_t>(buf.lists.entries.size());
+
+  start = std::chrono::steady_clock::now();
+  render_internal::RasterJob job;
+  job.splats = &splats;
+  job.lists = &buf.lists;
+  job.width = camera.width;
+  job.height = camera.height;
+  job.background = options.background;
+  job.out = &out;
+  m.pool.ParallelFor(tiles_x * tiles_y, [&](int tile, int worker) { m.kernel(job, tile, m.scratch[worker]); });
+  stats_.raster_ms = MsSince(start);
+}
+
+}  // namespace gaia

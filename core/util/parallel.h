@@ -1,0 +1,54 @@
+// File: parallel.h
+//
+// ThreadPool: a fixed set of persistent workers; ParallelFor runs fn(i) for i in [0, n) with
+// dynamic scheduling (an atomic counter, so uneven items balance), the calling thread taking part,
+// and returns when every item is done. Workers set FTZ/DAZ (denormals flushed) once at start.
+// Idle workers spin briefly before sleeping: the stages of one frame follow each other within
+// microseconds, and a worker woken from sleep is often placed on the waker's CPU by the
+// scheduler (measured: a 2-thread preprocess ran at 1-thread speed until it migrated).
+//
+//   ThreadPool pool(2);
+//   pool.ParallelFor(num_tiles, [&](int tile, int worker) { Rasterize(tile, scratch[worker]); });
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace gaia {
+
+// Sets the calling thread's MXCSR flush-to-zero and denormals-are-zero bits.
+void FlushDenormals();
+
+class ThreadPool {
+ public:
+  // num_threads ≥ 1 total, including the caller; 0 = std::thread::hardware_concurrency().
+  explicit ThreadPool(int num_threads = 0);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  int num_threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+  // fn(item, worker) with worker in [0, num_threads()); worker 0 is the caller. Not reentrant.
+  void ParallelFor(int n, const std::function<void(int item, int worker)>& fn);
+
+ private:
+  void WorkerLoop(int worker);
+  void RunItems(int worker);
+
+  std::vector<std::thread> workers_;
+  std::mutex mu_;
+  std::condition_variable start_cv_, done_cv_;
+  const std::function<void(int, int)>* fn_ = nullptr;
+  int n_ = 0;
+  std::atomic<int> next_{0};
+  std::atomic<int> generation_{0};
+  int busy_ = 0;
+  bool stop_ = false;
+};
+
+}  // namespace gaia
