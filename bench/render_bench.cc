@@ -29,7 +29,7 @@ void BM_Render(benchmark::State& state) {
                     state.range(4) == 1 ? RasterKernel::kAvx2 : RasterKernel::kAuto);
   RenderOutput out;
   RenderOptions options;
-  renderer.Render(cloud, camera, options, out);  // warm-up: buffers sized
+  for (int warm = 0; warm < 2; ++warm) renderer.Render(cloud, camera, options, out);  // both buffer sets sized
   double pre = 0, sort = 0, raster = 0;
   for (auto _ : state) {
     renderer.Render(cloud, camera, options, out);

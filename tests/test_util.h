@@ -1,6 +1,9 @@
 // File: test_util.h — helpers shared by the test suites.
 #pragma once
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -17,6 +20,22 @@ inline std::filesystem::path ScratchDir() {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+struct CommandResult {
+  int exit_code;       // the command's exit status, −1 if it did not exit normally
+  std::string output;  // stdout and stderr together
+};
+
+// Runs `GAIA_TOOL_BINARY args` through the shell and collects its output.
+inline CommandResult RunTool(const std::string& args) {
+  const std::string cmd = std::string(GAIA_TOOL_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 }  // namespace gaia

@@ -27,6 +27,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
 
 namespace gaia {
@@ -319,48 +320,23 @@ absl::Status StoreVertex(const Element& vertex, const Layout& layout, const doub
   return absl::OkStatus();
 }
 
+template <typename T>
+double LoadAs(const char* p) {
+  T x;
+  std::memcpy(&x, p, sizeof(T));
+  return static_cast<double>(x);
+}
+
 double LoadBinary(const char* p, PlyType type) {
   switch (type) {
-    case PlyType::kInt8: {
-      int8_t x;
-      std::memcpy(&x, p, 1);
-      return x;
-    }
-    case PlyType::kUInt8: {
-      uint8_t x;
-      std::memcpy(&x, p, 1);
-      return x;
-    }
-    case PlyType::kInt16: {
-      int16_t x;
-      std::memcpy(&x, p, 2);
-      return x;
-    }
-    case PlyType::kUInt16: {
-      uint16_t x;
-      std::memcpy(&x, p, 2);
-      return x;
-    }
-    case PlyType::kInt32: {
-      int32_t x;
-      std::memcpy(&x, p, 4);
-      return x;
-    }
-    case PlyType::kUInt32: {
-      uint32_t x;
-      std::memcpy(&x, p, 4);
-      return x;
-    }
-    case PlyType::kFloat32: {
-      float x;
-      std::memcpy(&x, p, 4);
-      return x;
-    }
-    case PlyType::kFloat64: {
-      double x;
-      std::memcpy(&x, p, 8);
-      return x;
-    }
+    case PlyType::kInt8: return LoadAs<int8_t>(p);
+    case PlyType::kUInt8: return LoadAs<uint8_t>(p);
+    case PlyType::kInt16: return LoadAs<int16_t>(p);
+    case PlyType::kUInt16: return LoadAs<uint16_t>(p);
+    case PlyType::kInt32: return LoadAs<int32_t>(p);
+    case PlyType::kUInt32: return LoadAs<uint32_t>(p);
+    case PlyType::kFloat32: return LoadAs<float>(p);
+    case PlyType::kFloat64: return LoadAs<double>(p);
   }
   return 0;
 }
@@ -538,32 +514,9 @@ absl::StatusOr<GaussianCloud> ParseGaussianPly(std::string_view input) {
 }
 
 absl::StatusOr<GaussianCloud> ReadGaussianPly(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return absl::InvalidArgumentError(absl::StrFormat("ply: '%s' is a directory", path));
-  }
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return absl::NotFoundError(absl::StrFormat("ply: cannot open '%s'", path));
-  const std::streamoff size = in.tellg();
-  std::string bytes;
-  if (size > 0) {
-    try {
-      bytes.resize(static_cast<size_t>(size));
-    } catch (const std::exception&) {
-      return absl::ResourceExhaustedError(
-          absl::StrFormat("ply: '%s' (%d bytes) does not fit in memory", path, size));
-    }
-    in.seekg(0);
-    in.read(bytes.data(), size);
-  }
-  if (size < 0 || !in) {
-    return absl::DataLossError(absl::StrFormat("ply: reading '%s' failed", path));
-  }
+  ASSIGN_OR_RETURN(const std::string bytes, ReadFileBytes(path, "ply"));
   absl::StatusOr<GaussianCloud> cloud = ParseGaussianPly(bytes);
-  if (!cloud.ok()) {
-    return absl::Status(cloud.status().code(),
-                        absl::StrCat(cloud.status().message(), " (in '", path, "')"));
-  }
+  if (!cloud.ok()) return WithPath(cloud.status(), path);
   return cloud;
 }
 

@@ -19,6 +19,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
 
 namespace gaia {
@@ -83,32 +84,9 @@ absl::StatusOr<GaussianCloud> ParseSplat(std::string_view bytes) {
 }
 
 absl::StatusOr<GaussianCloud> ReadSplat(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return absl::InvalidArgumentError(absl::StrFormat("splat: '%s' is a directory", path));
-  }
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return absl::NotFoundError(absl::StrFormat("splat: cannot open '%s'", path));
-  const std::streamoff size = in.tellg();
-  std::string bytes;
-  if (size > 0) {
-    try {
-      bytes.resize(static_cast<size_t>(size));
-    } catch (const std::exception&) {
-      return absl::ResourceExhaustedError(
-          absl::StrFormat("splat: '%s' (%d bytes) does not fit in memory", path, size));
-    }
-    in.seekg(0);
-    in.read(bytes.data(), size);
-  }
-  if (size < 0 || !in) {
-    return absl::DataLossError(absl::StrFormat("splat: reading '%s' failed", path));
-  }
+  ASSIGN_OR_RETURN(const std::string bytes, ReadFileBytes(path, "splat"));
   absl::StatusOr<GaussianCloud> cloud = ParseSplat(bytes);
-  if (!cloud.ok()) {
-    return absl::Status(cloud.status().code(),
-                        absl::StrCat(cloud.status().message(), " (in '", path, "')"));
-  }
+  if (!cloud.ok()) return WithPath(cloud.status(), path);
   return cloud;
 }
 

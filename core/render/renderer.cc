@@ -73,7 +73,7 @@ void Renderer::Render(const GaussianCloud& cloud, const Camera& camera, const Re
   start = std::chrono::steady_clock::now();
   render_internal::BinSplats(splats, n, tiles_x, tiles_y, m.pool, buf.bin, buf.lists);
   stats_.sort_ms = MsSince(start);
-  stats_.visible = static_cast<int64_t>(buf.bin.order.size());
+  stats_.visible = static_cast<int64_t>(buf.bin.items.size());
   stats_.instances = static_cast<int64_t>(buf.lists.entries.size());
 
   start = std::chrono::steady_clock::now();

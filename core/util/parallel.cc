@@ -46,7 +46,7 @@ void ThreadPool::WorkerLoop(int worker) {
   }
 }
 
-void ThreadPool::ParallelFor(int n, const std::function<void(int, int)>& fn) {
+void ThreadPool::Run(int n, ItemFn fn) {
   if (n <= 0) return;
   // The caller works too, with denormals flushed for the duration only.
   struct RestoreCsr {

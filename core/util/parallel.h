@@ -13,15 +13,29 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <functional>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace gaia {
 
 // Sets the calling thread's MXCSR flush-to-zero and denormals-are-zero bits.
 void FlushDenormals();
+
+// A non-owning reference to a callable `void(int item, int worker)`: unlike std::function it
+// never allocates, so a frame's ParallelFor calls allocate nothing.
+class ItemFn {
+ public:
+  template <typename F, typename = std::enable_if_t<!std::is_same_v<std::decay_t<F>, ItemFn>>>
+  ItemFn(F& f)  // NOLINT: implicit on purpose, as std::function
+      : object_(&f), call_([](void* o, int item, int worker) { (*static_cast<F*>(o))(item, worker); }) {}
+  void operator()(int item, int worker) const { call_(object_, item, worker); }
+
+ private:
+  void* object_;
+  void (*call_)(void*, int, int);
+};
 
 class ThreadPool {
  public:
@@ -34,16 +48,21 @@ class ThreadPool {
   int num_threads() const { return static_cast<int>(workers_.size()) + 1; }
 
   // fn(item, worker) with worker in [0, num_threads()); worker 0 is the caller. Not reentrant.
-  void ParallelFor(int n, const std::function<void(int item, int worker)>& fn);
+  // Pass an lvalue or a lambda expression; it must outlive the call (it does: the call blocks).
+  template <typename F>
+  void ParallelFor(int n, F&& fn) {
+    Run(n, ItemFn(fn));
+  }
 
  private:
+  void Run(int n, ItemFn fn);
   void WorkerLoop(int worker);
   void RunItems(int worker);
 
   std::vector<std::thread> workers_;
   std::mutex mu_;
   std::condition_variable start_cv_, done_cv_;
-  const std::function<void(int, int)>* fn_ = nullptr;
+  const ItemFn* fn_ = nullptr;
   int n_ = 0;
   std::atomic<int> next_{0};
   std::atomic<int> generation_{0};

@@ -10,6 +10,7 @@
 #include "core/head/procedural_head.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/test_util.h"
 #include "tools/image_io.h"
 
 namespace gaia {
@@ -17,20 +18,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result RunTool(const std::string& args) {
-  const std::string cmd = std::string(GAIA_TOOL_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 std::string TmpDir() {
   const std::string dir = std::string(GAIA_TEST_TMPDIR) + "/gaia_tool";
@@ -81,7 +68,7 @@ TEST(GaiaTool, MeshWritesThePosedHeadInModelOrder) {
   const std::string params = WriteFile("open.json", R"({"jaw_pose": [0.25, 0, 0], "expr": [0, 1.2],
       "eyelids": [0.5, 0.5], "neck_pose": [0, 0.3, 0], "translation": [0.01, 0, 0.02]})");
   const std::string out = TmpDir() + "/open.obj";
-  const Result r = RunTool("mesh --head-model procedural --params " + params + " --out " + out);
+  const CommandResult r = RunTool("mesh --head-model procedural --params " + params + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Obj obj = ReadObj(out);
   const HeadModel& head = ProceduralHead();
@@ -115,15 +102,15 @@ TEST(GaiaTool, MeshRejectsBadParams) {
   for (int i = 0; i < 100; ++i) too_long += ",0";
   too_long += "]}";
   for (const Case& c : cases) {
-    const Result r = RunTool("mesh --params " + WriteFile("bad.json", c.json) + " --out " + out);
+    const CommandResult r = RunTool("mesh --params " + WriteFile("bad.json", c.json) + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << c.json;
     EXPECT_THAT(r.output, HasSubstr(c.message)) << c.json;
   }
-  const Result long_expr = RunTool("mesh --params " + WriteFile("long.json", too_long) + " --out " + out);
+  const CommandResult long_expr = RunTool("mesh --params " + WriteFile("long.json", too_long) + " --out " + out);
   EXPECT_EQ(long_expr.exit_code, 2);
   EXPECT_THAT(long_expr.output, HasSubstr("expr: 101 values, the model has at most 100"));
   EXPECT_FALSE(std::filesystem::exists(out));
-  const Result missing = RunTool("mesh --head-model /nonexistent/head.npz --params " +
+  const CommandResult missing = RunTool("mesh --head-model /nonexistent/head.npz --params " +
                                  WriteFile("ok.json", "{}") + " --out " + out);
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.output, HasSubstr("/nonexistent/head.npz"));
@@ -132,7 +119,7 @@ TEST(GaiaTool, MeshRejectsBadParams) {
 
 TEST(GaiaTool, ContactSheetWritesAThreeByThreeGrid) {
   const std::string out = TmpDir() + "/sheet.png";
-  const Result r = RunTool("contact-sheet --size 64 --out " + out);
+  const CommandResult r = RunTool("contact-sheet --size 64 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto image = ReadImage(out);
   ASSERT_TRUE(image.ok()) << image.status();

@@ -25,20 +25,6 @@ using ::testing::HasSubstr;
 
 constexpr double kC0 = 0.28209479177387814;
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result RunTool(const std::string& args) {
-  const std::string cmd = std::string(GAIA_TOOL_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof(buf), pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 // One opaque red Gaussian at the origin (about 5 px σ at 64×48 from the default orbit) and a
 // faint degree-1 halo of small ones around it.
@@ -79,7 +65,7 @@ Files WriteInputs() {
 TEST(RenderPly, WritesThePngAtTheCameraSize) {
   const Files f = WriteInputs();
   const std::string out = (f.dir / "out.png").string();
-  const Result r = RunTool("render-ply " + f.ply + " --camera " + f.camera +
+  const CommandResult r = RunTool("render-ply " + f.ply + " --camera " + f.camera +
                            " --background 0.2,0.4,0.6 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("median_ms_per_frame="));
@@ -103,7 +89,7 @@ TEST(RenderPly, WritesThePngAtTheCameraSize) {
 TEST(RenderPly, RepeatPrintsTheMedianFrameTime) {
   const Files f = WriteInputs();
   const std::string out = (f.dir / "out.png").string();
-  const Result r = RunTool("render-ply " + f.ply + " --camera " + f.camera +
+  const CommandResult r = RunTool("render-ply " + f.ply + " --camera " + f.camera +
                            " --repeat 5 --sh-degree 0 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::smatch match;
@@ -124,7 +110,7 @@ TEST(RenderPly, RendersSplatScenesLikeThePly) {
       RunTool("render-ply " + f.ply + " --sh-degree 0 --camera " + f.camera + " --out " + from_ply)
           .exit_code,
       0);
-  const Result r =
+  const CommandResult r =
       RunTool("render-ply " + f.splat + " --camera " + f.camera + " --out " + from_splat);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const absl::StatusOr<RgbImage> a = ReadImage(from_ply);
@@ -170,7 +156,7 @@ TEST(RenderPly, RejectsBadFlagsAndInputs) {
        "nocam.json"},
   };
   for (const Case& c : cases) {
-    const Result r = RunTool(c.args);
+    const CommandResult r = RunTool(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
     EXPECT_THAT(r.output, HasSubstr(c.message)) << c.args;
   }

@@ -6,49 +6,54 @@
 
 namespace gaia::render_internal {
 
-void RadixSortPairs(std::vector<uint32_t>& keys, std::vector<int32_t>& values,
-                    std::vector<uint32_t>& keys_tmp, std::vector<int32_t>& values_tmp) {
+void RadixSort(std::vector<SortItem>& items, std::vector<SortItem>& tmp,
+               std::vector<std::array<size_t, 256>>& count, ThreadPool& pool) {
   constexpr int kBits = 8, kBuckets = 1 << kBits;
-  const size_t n = keys.size();
-  keys_tmp.resize(n);
-  values_tmp.resize(n);
+  const size_t n = items.size();
+  const int workers = pool.num_threads();
+  tmp.resize(n);
+  count.resize(workers);
+  auto slice = [&](int w) { return std::pair<size_t, size_t>{n * w / workers, n * (w + 1) / workers}; };
   for (int shift = 0; shift < 32; shift += kBits) {
-    std::array<size_t, kBuckets> count{};
-    for (uint32_t k : keys) ++count[(k >> shift) & (kBuckets - 1)];
-    if (std::any_of(count.begin(), count.end(), [n](size_t c) { return c == n; })) continue;
+    auto digit = [shift](const SortItem& item) { return (item.key >> shift) & (kBuckets - 1); };
+    pool.ParallelFor(workers, [&](int w, int) {
+      count[w].fill(0);
+      const auto [begin, end] = slice(w);
+      for (size_t i = begin; i < end; ++i) ++count[w][digit(items[i])];
+    });
     size_t sum = 0;
-    for (size_t& c : count) sum += std::exchange(c, sum);
-    for (size_t i = 0; i < n; ++i) {
-      const size_t dst = count[(keys[i] >> shift) & (kBuckets - 1)]++;
-      keys_tmp[dst] = keys[i];
-      values_tmp[dst] = values[i];
+    bool one_bucket = false;
+    for (int d = 0; d < kBuckets; ++d) {
+      size_t bucket = 0;
+      for (int w = 0; w < workers; ++w) bucket += count[w][d];
+      one_bucket = one_bucket || bucket == n;
+      for (int w = 0; w < workers; ++w) sum += std::exchange(count[w][d], sum);
     }
-    keys.swap(keys_tmp);
-    values.swap(values_tmp);
+    if (one_bucket) continue;  // every key has this digit: the pass would not move anything
+    pool.ParallelFor(workers, [&](int w, int) {
+      const auto [begin, end] = slice(w);
+      for (size_t i = begin; i < end; ++i) tmp[count[w][digit(items[i])]++] = items[i];
+    });
+    items.swap(tmp);
   }
 }
 
 void BinSplats(const ProjectedSplats& s, int n, int tiles_x, int tiles_y, ThreadPool& pool,
                BinScratch& scratch, TileLists& lists) {
-  scratch.keys.clear();
-  scratch.order.clear();
+  scratch.items.clear();
   for (int i = 0; i < n; ++i) {
-    if (s.rects[i].x1 > s.rects[i].x0) {
-      scratch.keys.push_back(s.depth_keys[i]);
-      scratch.order.push_back(i);
-    }
+    if (s.rects[i].x1 > s.rects[i].x0) scratch.items.push_back({s.depth_keys[i], i, s.rects[i]});
   }
-  RadixSortPairs(scratch.keys, scratch.order, scratch.keys_tmp, scratch.order_tmp);
+  RadixSort(scratch.items, scratch.items_tmp, scratch.digit_counts, pool);
 
   const int num_tiles = tiles_x * tiles_y;
   const int workers = pool.num_threads();
-  const int64_t visible = static_cast<int64_t>(scratch.order.size());
+  const int64_t visible = static_cast<int64_t>(scratch.items.size());
   scratch.counts.resize(workers);
   auto chunk = [&](int w) {  // contiguous, depth-ordered slice of the sorted splats
     return std::pair<int64_t, int64_t>{visible * w / workers, visible * (w + 1) / workers};
   };
-  auto for_each_tile = [&](int32_t i, auto&& fn) {
-    const TileRect r = s.rects[i];
+  auto for_each_tile = [&](const TileRect& r, auto&& fn) {
     for (int ty = r.y0; ty < r.y1; ++ty) {
       for (int tx = r.x0; tx < r.x1; ++tx) fn(ty * tiles_x + tx);
     }
@@ -57,7 +62,7 @@ void BinSplats(const ProjectedSplats& s, int n, int tiles_x, int tiles_y, Thread
     std::vector<int64_t>& count = scratch.counts[w];
     count.assign(num_tiles, 0);
     const auto [begin, end] = chunk(w);
-    for (int64_t k = begin; k < end; ++k) for_each_tile(scratch.order[k], [&](int t) { ++count[t]; });
+    for (int64_t k = begin; k < end; ++k) for_each_tile(scratch.items[k].rect, [&](int t) { ++count[t]; });
   });
   // Tile t's list: worker 0's part, then worker 1's, ...: depth order is kept.
   lists.tiles_x = tiles_x;
@@ -78,8 +83,8 @@ void BinSplats(const ProjectedSplats& s, int n, int tiles_x, int tiles_y, Thread
     std::vector<int64_t>& cursor = scratch.counts[w];
     const auto [begin, end] = chunk(w);
     for (int64_t k = begin; k < end; ++k) {
-      const int32_t i = scratch.order[k];
-      for_each_tile(i, [&](int t) { lists.entries[cursor[t]++] = i; });
+      const SortItem& item = scratch.items[k];
+      for_each_tile(item.rect, [&](int t) { lists.entries[cursor[t]++] = item.index; });
     }
   });
 }

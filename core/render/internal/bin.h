@@ -6,6 +6,7 @@
 // stable sort by (tile, depth) would.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "core/render/internal/splats.h"
@@ -13,19 +14,29 @@
 
 namespace gaia::render_internal {
 
+// A visible splat as the sort moves it: depth key, index, and its tile rectangle (carried so the
+// binning passes read it sequentially instead of gathering it by index).
+struct SortItem {
+  uint32_t key;
+  int32_t index;
+  TileRect rect;
+};
+
 // Reusable scratch of BinSplats (sized on first use, then kept).
 struct BinScratch {
-  std::vector<uint32_t> keys, keys_tmp;
-  std::vector<int32_t> order, order_tmp;
+  std::vector<SortItem> items, items_tmp;    // visible splats, sorted front to back
   std::vector<std::vector<int64_t>> counts;  // per worker, per tile
+  std::vector<std::array<size_t, 256>> digit_counts;  // per worker, per radix digit
 };
 
 // Builds lists for a tiles_x × tiles_y grid from the splats with a nonempty tile rectangle.
 void BinSplats(const ProjectedSplats& splats, int n, int tiles_x, int tiles_y, ThreadPool& pool,
                BinScratch& scratch, TileLists& lists);
 
-// LSD radix sort of (keys, values) by key, stable; skips digit passes that all keys share.
-void RadixSortPairs(std::vector<uint32_t>& keys, std::vector<int32_t>& values,
-                    std::vector<uint32_t>& keys_tmp, std::vector<int32_t>& values_tmp);
+// LSD radix sort by key, stable, 8-bit digits; skips digit passes that all keys share. Each
+// pass is split across the pool: per-worker digit histograms of contiguous slices, then each
+// worker scatters its slice behind the slices before it (which keeps the sort stable).
+void RadixSort(std::vector<SortItem>& items, std::vector<SortItem>& tmp,
+               std::vector<std::array<size_t, 256>>& count, ThreadPool& pool);
 
 }  // namespace gaia::render_internal

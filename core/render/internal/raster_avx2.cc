@@ -28,11 +28,9 @@ struct Avx2 {
   static V Lane() { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
   static V Load(const float* p) { return _mm256_loadu_ps(p); }
   static void Store(float* p, V v) { _mm256_store_ps(p, v); }
-  static void StoreU(float* p, V v) { _mm256_storeu_ps(p, v); }
   static V Add(V a, V b) { return _mm256_add_ps(a, b); }
   static V Sub(V a, V b) { return _mm256_sub_ps(a, b); }
   static V Mul(V a, V b) { return _mm256_mul_ps(a, b); }
-  static V Div(V a, V b) { return _mm256_div_ps(a, b); }
   static V Fma(V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); }  // a·b + c
   static V Fms(V a, V b, V c) { return _mm256_fmsub_ps(a, b, c); }  // a·b − c
   static V Min(V a, V b) { return _mm256_min_ps(a, b); }
@@ -58,15 +56,10 @@ struct Avx2 {
   static V MaskFma(M m, V a, V b, V c) { return Select(m, Fma(a, b, c), c); }
   // e^x for x ∈ [−20, 0]: 2^(x·log2 e) split into 2^n·2^f, 2^f by a degree-5 polynomial on [0, 1).
   static V Exp(V x) {
-    const V t = Mul(x, Set1(1.44269504088896341f));
+    const V t = Mul(x, Set1(kLog2E));
     const V n = _mm256_floor_ps(t);
     const V f = Sub(t, n);
-    V p = Set1(1.8775767e-3f);
-    p = Fma(p, f, Set1(8.9893397e-3f));
-    p = Fma(p, f, Set1(5.5826318e-2f));
-    p = Fma(p, f, Set1(2.4015361e-1f));
-    p = Fma(p, f, Set1(6.9315308e-1f));
-    p = Fma(p, f, Set1(9.9999994e-1f));
+    const V p = Exp2Fraction<Avx2>(f);
     const __m256i e = _mm256_slli_epi32(_mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127)), 23);
     return Mul(p, _mm256_castsi256_ps(e));
   }

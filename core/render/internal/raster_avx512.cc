@@ -28,11 +28,9 @@ struct Avx512 {
   static V Lane() { return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15); }
   static V Load(const float* p) { return _mm512_loadu_ps(p); }
   static void Store(float* p, V v) { _mm512_store_ps(p, v); }
-  static void StoreU(float* p, V v) { _mm512_storeu_ps(p, v); }
   static V Add(V a, V b) { return _mm512_add_ps(a, b); }
   static V Sub(V a, V b) { return _mm512_sub_ps(a, b); }
   static V Mul(V a, V b) { return _mm512_mul_ps(a, b); }
-  static V Div(V a, V b) { return _mm512_div_ps(a, b); }
   static V Fma(V a, V b, V c) { return _mm512_fmadd_ps(a, b, c); }
   static V Fms(V a, V b, V c) { return _mm512_fmsub_ps(a, b, c); }
   static V Min(V a, V b) { return _mm512_mask_min_ps(a, kAll, a, b); }
@@ -56,15 +54,10 @@ struct Avx512 {
   static V MaskFma(M m, V a, V b, V c) { return _mm512_mask3_fmadd_ps(a, b, c, m); }
   // e^x for x ∈ [−20, 0] as in the AVX2 kernel, with scalef for the 2^n.
   static V Exp(V x) {
-    const V t = Mul(x, Set1(1.44269504088896341f));
+    const V t = Mul(x, Set1(kLog2E));
     const V n = _mm512_mask_roundscale_ps(t, kAll, t, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
     const V f = Sub(t, n);
-    V p = Set1(1.8775767e-3f);
-    p = Fma(p, f, Set1(8.9893397e-3f));
-    p = Fma(p, f, Set1(5.5826318e-2f));
-    p = Fma(p, f, Set1(2.4015361e-1f));
-    p = Fma(p, f, Set1(6.9315308e-1f));
-    p = Fma(p, f, Set1(9.9999994e-1f));
+    const V p = Exp2Fraction<Avx512>(f);
     return _mm512_mask_scalef_ps(p, kAll, p, n);
   }
 };

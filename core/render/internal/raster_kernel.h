@@ -11,6 +11,19 @@
 
 namespace gaia::render_internal {
 
+// 2^f on [0, 1) by a degree-5 polynomial, highest power first (splatting.md §4 trick 4); e^x is
+// then 2^(x·log2 e) split into 2^n·2^f.
+inline constexpr float kExp2Poly[6] = {1.8775767e-3f, 8.9893397e-3f, 5.5826318e-2f,
+                                       2.4015361e-1f, 6.9315308e-1f, 9.9999994e-1f};
+inline constexpr float kLog2E = 1.44269504088896341f;
+
+template <class S>
+typename S::V Exp2Fraction(const typename S::V& f) {
+  typename S::V p = S::Set1(kExp2Poly[0]);
+  for (int i = 1; i < 6; ++i) p = S::Fma(p, f, S::Set1(kExp2Poly[i]));
+  return p;
+}
+
 // Tile gather layout (RasterScratch::tile.f[...]).
 enum TileField { kU, kV, kA, kB, kC, kLevel, kLogO, kR, kG, kBl, kZ, kInvA, kDet, kYLo, kYHi, kNumTileFields };
 
@@ -23,7 +36,7 @@ int GatherTile(const RasterJob& job, int tile, RasterScratch& scratch) {
   auto& t = scratch.tile.f;
   const int32_t* entries = job.lists->entries.data() + begin;
   const SplatRecord* records = job.splats->records.data();
-  constexpr int kPrefetchAhead = 16;  // records are scattered in memory: hide the misses
+  constexpr int kPrefetchAhead = 24;  // records are scattered in memory: hide the misses
   for (int k = 0; k < n; ++k) {
     if (k + kPrefetchAhead < n) __builtin_prefetch(&records[entries[k + kPrefetchAhead]]);
     const SplatRecord& rec = records[entries[k]];
@@ -38,25 +51,18 @@ int GatherTile(const RasterJob& job, int tile, RasterScratch& scratch) {
     t[kG][k] = rec.g;
     t[kBl][k] = rec.b;
     t[kZ][k] = rec.depth;
+    t[kInvA][k] = rec.inv_a;
+    t[kDet][k] = rec.det;
+    t[kYLo][k] = rec.y_lo;
+    t[kYHi][k] = rec.y_hi;
   }
-  // Pad to whole vectors with splats that cull themselves (level −1: no row passes).
+  // Pad to whole vectors with splats that cull themselves (empty extent, level −1).
   for (int k = n; k < n + S::kLanes; ++k) {
     for (auto& v : t) v[k] = 0.0f;
-    t[kA][k] = 1.0f;
+    t[kA][k] = t[kInvA][k] = 1.0f;
     t[kLevel][k] = -1.0f;
-  }
-  // Per-tile constants of the row test: 1/A, det(conic), and the ellipse's vertical extent
-  // v ± sqrt(L·Σyy) with Σyy = A / det(conic) (rows outside it are skipped without the test).
-  for (int k = 0; k < n; k += S::kLanes) {
-    using V = typename S::V;
-    const V a = S::Load(&t[kA][k]), b = S::Load(&t[kB][k]), c = S::Load(&t[kC][k]);
-    const V det = S::Fms(a, c, S::Mul(b, b));
-    const V ey = S::Sqrt(S::Max(S::Div(S::Mul(S::Load(&t[kLevel][k]), a), det), S::Set1(0.0f)));
-    const V v = S::Load(&t[kV][k]);
-    S::StoreU(&t[kInvA][k], S::Div(S::Set1(1.0f), a));
-    S::StoreU(&t[kDet][k], det);
-    S::StoreU(&t[kYLo][k], S::Sub(v, ey));
-    S::StoreU(&t[kYHi][k], S::Add(v, ey));
+    t[kYLo][k] = 1.0f;  // empty vertical extent: y_lo > y_hi
+    t[kYHi][k] = -1.0f;
   }
   return n;
 }

@@ -13,16 +13,21 @@ inline constexpr int kTileSize = 16;
 // ln(1/255): α = exp(power + ln o) ≥ 1/255 ⇔ power + ln o ≥ kLogMinAlpha.
 inline constexpr float kLogMinAlpha = -5.541263545158426f;
 
-// What the raster reads of one splat, packed in one 48-byte record.
-struct SplatRecord {
+// What the raster reads of one splat: one cache line (the raster gathers records by index, so
+// a record split across two lines costs two misses).
+struct alignas(64) SplatRecord {
   float u, v;                       // centre in pixels
   float conic_a, conic_b, conic_c;  // inverse 2D covariance (A, B, C)
   float level;                      // L = 2(ln o − ln(1/255)): α ≥ 1/255 ⇔ dᵀ·conic·d ≤ L
   float log_opacity;                // ln o (o with the antialiasing compensation)
   float r, g, b;                    // SH colour, max(c + 0.5, 0)
   float depth;                      // camera-space z
+  float inv_a;                      // 1/A
+  float det;                        // AC − B² (= 1/det Σ2D)
+  float y_lo, y_hi;                 // vertical extent of the α ≥ 1/255 ellipse: v ∓ sqrt(L·Σ2D_yy)
   float pad;
 };
+static_assert(sizeof(SplatRecord) == 64);
 
 // Tile rectangle [x0, x1) × [y0, y1); empty for a culled splat.
 struct TileRect {
