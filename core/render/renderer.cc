@@ -76,6 +76,14 @@ void Renderer::Render(const GaussianCloud& cloud, const Camera& camera, const Re
   stats_.visible = static_cast<int64_t>(buf.bin.items.size());
   stats_.instances = static_cast<int64_t>(buf.lists.entries.size());
 
+  // Size every worker's scratch for the longest tile list now, so which worker draws which tile
+  // (dynamic scheduling) never decides whether a frame allocates.
+  int64_t longest = 0;
+  for (size_t t = 0; t + 1 < buf.lists.offsets.size(); ++t) {
+    longest = std::max(longest, buf.lists.offsets[t + 1] - buf.lists.offsets[t]);
+  }
+  for (render_internal::RasterScratch& scratch : m.scratch) scratch.Reserve(static_cast<size_t>(longest));
+
   start = std::chrono::steady_clock::now();
   render_internal::RasterJob job;
   job.splats = &splats;

@@ -34,6 +34,12 @@ struct RasterScratch {
     }
   };
   Soa tile, row;
+
+  // Room for a tile list of n splats plus the kernels' vector padding.
+  void Reserve(size_t n) {
+    tile.Reserve(n + 2 * kTileSize);
+    row.Reserve(n + 2 * kTileSize);
+  }
 };
 
 using RasterTileFn = void (*)(const RasterJob& job, int tile, RasterScratch& scratch);

@@ -31,8 +31,6 @@ template <class S>
 int GatherTile(const RasterJob& job, int tile, RasterScratch& scratch) {
   const int64_t begin = job.lists->offsets[tile], end = job.lists->offsets[tile + 1];
   const int n = static_cast<int>(end - begin);
-  scratch.tile.Reserve(n + S::kLanes);
-  scratch.row.Reserve(n + 2 * S::kLanes);
   auto& t = scratch.tile.f;
   const int32_t* entries = job.lists->entries.data() + begin;
   const SplatRecord* records = job.splats->records.data();
