@@ -26,7 +26,7 @@ struct RasterJob {
 // Per-worker scratch: the tile's splats gathered contiguously, then one row's survivors.
 struct RasterScratch {
   struct Soa {
-    std::vector<float> f[15];
+    std::vector<float> f[15];  // the tile gather has 15 fields; a 4-row band needs 14
     void Reserve(size_t n) {
       for (auto& v : f) {
         if (v.size() < n) v.resize(n);

@@ -22,6 +22,7 @@ constexpr CompressTable kCompress;
 
 struct Avx2 {
   static constexpr int kLanes = 8;
+  static constexpr int kRows = 2;  // tile rows per band
   using V = __m256;
   using M = __m256;  // all-ones / all-zeros lanes
   static V Set1(float x) { return _mm256_set1_ps(x); }

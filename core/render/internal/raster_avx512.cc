@@ -19,6 +19,7 @@ namespace {
 
 struct Avx512 {
   static constexpr int kLanes = 16;
+  static constexpr int kRows = 4;  // tile rows per band
   using V = __m512;
   using M = __mmask16;
   // Masked forms with an explicit source: GCC 12's unmasked min/max/sqrt/roundscale/scalef expand to

@@ -65,13 +65,15 @@ int GatherTile(const RasterJob& job, int tile, RasterScratch& scratch) {
   return n;
 }
 
-// Rows are blended in pairs (two independent T chains per broadcast splat). A splat is kept
-// for the pair if its α ≥ 1/255 region meets either row's pixel centres within [x_lo, x_hi]:
+// Rows are blended in bands of S::kRows (2 for AVX2, 4 for AVX-512: four independent T chains
+// per broadcast splat either way). A splat is kept for the band if its α ≥ 1/255 region meets
+// one of the band's rows at a pixel centre within [x_lo, x_hi]:
 // A·dx² + 2B·dx·dy + C·dy² ≤ L  ⇔  dx ∈ (−B·dy ± sqrt(A·L − det·dy²)) / A.
-inline constexpr int kRowsPerPass = 2;
-// Pair layout (RasterScratch::row.f[...]): centre x, −A/2, then per row −B·dy and
-// −C/2·dy² + ln o, then colour and depth.
-enum PairField { kPairU, kPairA2, kPairQ1a, kPairQ0a, kPairQ1b, kPairQ0b, kPairR, kPairG, kPairB, kPairZ };
+// Band layout (RasterScratch::row.f[...]): centre x, −A/2, colour, depth, then per row −B·dy and
+// −C/2·dy² + ln o.
+enum BandField { kBandU, kBandA2, kBandR, kBandG, kBandB, kBandZ, kBandRows };
+inline constexpr int BandQ1(int row) { return kBandRows + 2 * row; }
+inline constexpr int BandQ0(int row) { return kBandRows + 2 * row + 1; }
 
 template <class S>
 typename S::M RowTest(const typename S::V& a, const typename S::V& b, const typename S::V& u,
@@ -87,12 +89,13 @@ typename S::M RowTest(const typename S::V& a, const typename S::V& b, const type
 }
 
 template <class S>
-int CullRowPair(RasterScratch& scratch, int n, float py, float x_lo, float x_hi) {
+int CullBand(RasterScratch& scratch, int n, float py, float x_lo, float x_hi) {
   using V = typename S::V;
+  constexpr int kRows = S::kRows;
   auto& t = scratch.tile.f;
   auto& r = scratch.row.f;
   const V zero = S::Set1(0.0f), half_neg = S::Set1(-0.5f);
-  const V band_lo = S::Set1(py - 0.5f), band_hi = S::Set1(py + 1.5f);
+  const V band_lo = S::Set1(py - 0.5f), band_hi = S::Set1(py + kRows - 0.5f);
   int m = 0;
   for (int k = 0; k < n; k += S::kLanes) {
     const typename S::M rows = S::And(S::Le(S::Load(&t[kYLo][k]), band_hi), S::Ge(S::Load(&t[kYHi][k]), band_lo));
@@ -100,34 +103,39 @@ int CullRowPair(RasterScratch& scratch, int n, float py, float x_lo, float x_hi)
     const V a = S::Load(&t[kA][k]), b = S::Load(&t[kB][k]), u = S::Load(&t[kU][k]);
     const V level = S::Load(&t[kLevel][k]), det = S::Load(&t[kDet][k]), inv_a = S::Load(&t[kInvA][k]);
     const V v = S::Load(&t[kV][k]);
-    const V dy0 = S::Sub(v, S::Set1(py)), dy1 = S::Sub(v, S::Set1(py + 1.0f));
-    const typename S::M keep = S::Or(RowTest<S>(a, b, u, level, det, inv_a, dy0, x_lo, x_hi),
-                                     RowTest<S>(a, b, u, level, det, inv_a, dy1, x_lo, x_hi));
+    V dy[kRows];
+    typename S::M keep = S::False();
+    for (int row = 0; row < kRows; ++row) {
+      dy[row] = S::Sub(v, S::Set1(py + row));
+      keep = S::Or(keep, RowTest<S>(a, b, u, level, det, inv_a, dy[row], x_lo, x_hi));
+    }
     if (!S::Any(keep)) continue;
     // Row constants: power + ln o = dx·(−A/2·dx − B·dy) + (−C/2·dy² + ln o).
     const V c_half = S::Mul(half_neg, S::Load(&t[kC][k])), log_o = S::Load(&t[kLogO][k]);
-    S::CompressStore(&r[kPairU][m], keep, u);
-    S::CompressStore(&r[kPairA2][m], keep, S::Mul(half_neg, a));
-    S::CompressStore(&r[kPairQ1a][m], keep, S::Mul(S::Sub(zero, b), dy0));
-    S::CompressStore(&r[kPairQ0a][m], keep, S::Fma(c_half, S::Mul(dy0, dy0), log_o));
-    S::CompressStore(&r[kPairQ1b][m], keep, S::Mul(S::Sub(zero, b), dy1));
-    S::CompressStore(&r[kPairQ0b][m], keep, S::Fma(c_half, S::Mul(dy1, dy1), log_o));
-    S::CompressStore(&r[kPairR][m], keep, S::Load(&t[kR][k]));
-    S::CompressStore(&r[kPairG][m], keep, S::Load(&t[kG][k]));
-    S::CompressStore(&r[kPairB][m], keep, S::Load(&t[kBl][k]));
-    m += S::CompressStore(&r[kPairZ][m], keep, S::Load(&t[kZ][k]));
+    const V neg_b = S::Sub(zero, b);
+    for (int row = 0; row < kRows; ++row) {
+      S::CompressStore(&r[BandQ1(row)][m], keep, S::Mul(neg_b, dy[row]));
+      S::CompressStore(&r[BandQ0(row)][m], keep, S::Fma(c_half, S::Mul(dy[row], dy[row]), log_o));
+    }
+    S::CompressStore(&r[kBandU][m], keep, u);
+    S::CompressStore(&r[kBandA2][m], keep, S::Mul(half_neg, a));
+    S::CompressStore(&r[kBandR][m], keep, S::Load(&t[kR][k]));
+    S::CompressStore(&r[kBandG][m], keep, S::Load(&t[kG][k]));
+    S::CompressStore(&r[kBandB][m], keep, S::Load(&t[kBl][k]));
+    m += S::CompressStore(&r[kBandZ][m], keep, S::Load(&t[kZ][k]));
   }
   return m;
 }
 
-// Blends two tile rows (y, y + 1) of 16 pixels from x0: kRowsPerPass × kGroups vectors of
+// Blends the band of S::kRows tile rows from y, 16 pixels from x0: kRows × kGroups vectors of
 // S::kLanes pixels, each with its own T, colour and depth accumulators.
 template <class S, bool kDepth>
-void BlendRowPair(const RasterJob& job, const RasterScratch& scratch, int m, int x0, int y) {
+void BlendBand(const RasterJob& job, const RasterScratch& scratch, int m, int x0, int y) {
   using V = typename S::V;
   using M = typename S::M;
   constexpr int kGroups = kTileSize / S::kLanes;
-  constexpr int kChains = kRowsPerPass * kGroups;  // chain c: row c / kGroups, group c % kGroups
+  constexpr int kRows = S::kRows;
+  constexpr int kChains = kRows * kGroups;  // chain c: row c / kGroups, group c % kGroups
   const auto& r = scratch.row.f;
   V px[kGroups], t[kChains], cr[kChains], cg[kChains], cb[kChains], cz[kChains];
   M active[kChains];
@@ -142,9 +150,12 @@ void BlendRowPair(const RasterJob& job, const RasterScratch& scratch, int m, int
   const V min_alpha = S::Set1(1.0f / 255.0f), max_alpha = S::Set1(0.99f);
   const V cutoff = S::Set1(kLogMinAlpha - 1e-4f), t_min = S::Set1(1e-4f), one = S::Set1(1.0f);
   for (int k = 0; k < m; ++k) {
-    const V u = S::Set1(r[kPairU][k]), a2 = S::Set1(r[kPairA2][k]);
-    const V q1[kRowsPerPass] = {S::Set1(r[kPairQ1a][k]), S::Set1(r[kPairQ1b][k])};
-    const V q0[kRowsPerPass] = {S::Set1(r[kPairQ0a][k]), S::Set1(r[kPairQ0b][k])};
+    const V u = S::Set1(r[kBandU][k]), a2 = S::Set1(r[kBandA2][k]);
+    V q1[kRows], q0[kRows];
+    for (int row = 0; row < kRows; ++row) {
+      q1[row] = S::Set1(r[BandQ1(row)][k]);
+      q0[row] = S::Set1(r[BandQ0(row)][k]);
+    }
     bool any_active = false;
     for (int c = 0; c < kChains; ++c) {
       const int row = c / kGroups, g = c % kGroups;
@@ -158,10 +169,10 @@ void BlendRowPair(const RasterJob& job, const RasterScratch& scratch, int m, int
         const M saturate = S::And(valid, S::Lt(t_next, t_min));  // not blended; lane is done
         const M blend = S::AndNot(saturate, valid);
         const V w = S::Mul(alpha, t[c]);
-        cr[c] = S::MaskFma(blend, w, S::Set1(r[kPairR][k]), cr[c]);
-        cg[c] = S::MaskFma(blend, w, S::Set1(r[kPairG][k]), cg[c]);
-        cb[c] = S::MaskFma(blend, w, S::Set1(r[kPairB][k]), cb[c]);
-        if constexpr (kDepth) cz[c] = S::MaskFma(blend, w, S::Set1(r[kPairZ][k]), cz[c]);
+        cr[c] = S::MaskFma(blend, w, S::Set1(r[kBandR][k]), cr[c]);
+        cg[c] = S::MaskFma(blend, w, S::Set1(r[kBandG][k]), cg[c]);
+        cb[c] = S::MaskFma(blend, w, S::Set1(r[kBandB][k]), cb[c]);
+        if constexpr (kDepth) cz[c] = S::MaskFma(blend, w, S::Set1(r[kBandZ][k]), cz[c]);
         t[c] = S::Select(blend, t_next, t[c]);
         active[c] = S::AndNot(saturate, active[c]);
       }
@@ -198,14 +209,14 @@ void RasterTileImpl(const RasterJob& job, int tile, RasterScratch& scratch) {
   const bool depth = !job.out->depth.empty();
   // Pixel centres of the tile row span [x0 + 0.5, x0 + 15.5]; 0.5 px of margin on each side.
   const float x_lo = x0, x_hi = x0 + kTileSize;
-  for (int row = 0; row < kTileSize; row += kRowsPerPass) {
+  for (int row = 0; row < kTileSize; row += S::kRows) {
     const int y = y0 + row;
     if (y >= job.height) break;
-    const int m = CullRowPair<S>(scratch, n, y + 0.5f, x_lo, x_hi);
+    const int m = CullBand<S>(scratch, n, y + 0.5f, x_lo, x_hi);
     if (depth) {
-      BlendRowPair<S, true>(job, scratch, m, x0, y);
+      BlendBand<S, true>(job, scratch, m, x0, y);
     } else {
-      BlendRowPair<S, false>(job, scratch, m, x0, y);
+      BlendBand<S, false>(job, scratch, m, x0, y);
     }
   }
 }
