@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/render/render_reference.h"
@@ -40,11 +41,18 @@ Diff MaxDiff(const RenderOutput& a, const RenderOutput& b) {
   return d;
 }
 
+// Largest rgb/alpha difference any comparison in this binary has seen (printed by the last test).
+float& WorstSeen() {
+  static float worst = 0.0f;
+  return worst;
+}
+
 void ExpectMatches(Renderer& renderer, const RenderOutput& ref, const GaussianCloud& cloud,
                    const Camera& camera, const RenderOptions& options, const std::string& what) {
   RenderOutput fast;
   renderer.Render(cloud, camera, options, fast);
   const Diff d = MaxDiff(fast, ref);
+  WorstSeen() = std::max(WorstSeen(), std::max(d.rgb, d.alpha));
   EXPECT_LE(d.rgb, kTolerance) << what;
   EXPECT_LE(d.alpha, kTolerance) << what;
   // Depth is Σ z·α·T: the same weights times z ≤ ~6.
@@ -148,6 +156,14 @@ TEST(Renderer, ReducedShDegreeAndThreadCountsAgree) {
   r1.Render(cloud, camera, RenderOptions{}, one);
   r3.Render(cloud, camera, RenderOptions{}, three);
   EXPECT_EQ(one.rgb, three.rgb) << "thread count must not change a pixel";
+}
+
+TEST(Renderer, ReportsTheWorstDifferenceSeen) {
+  ExpectMatchesReference(EdgeCaseScene(900, 2, 4242), TestCamera(97, 61, 4242), RenderOptions{}, 2,
+                         "report");
+  std::printf("max |fast − reference| over this process's comparisons: %.3g\n", WorstSeen());
+  RecordProperty("max_abs_diff", std::to_string(WorstSeen()));
+  EXPECT_LE(WorstSeen(), kTolerance);
 }
 
 TEST(Renderer, EmptySceneIsBackground) {
