@@ -156,26 +156,32 @@ void BlendBand(const RasterJob& job, const RasterScratch& scratch, int m, int x0
       q1[row] = S::Set1(r[BandQ1(row)][k]);
       q0[row] = S::Set1(r[BandQ0(row)][k]);
     }
-    bool any_active = false;
+    // Quick reject first: one branch for all chains when no lane comes near α = 1/255.
+    V p[kChains];
+    M near[kChains];
+    bool any_near = false;
     for (int c = 0; c < kChains; ++c) {
       const int row = c / kGroups, g = c % kGroups;
       const V dx = S::Sub(u, px[g]);
-      const V p = S::Fma(dx, S::Fma(a2, dx, q1[row]), q0[row]);  // power + ln o
-      const M near = S::And(active[c], S::Ge(p, cutoff));
-      if (S::Any(near)) {
-        const V alpha = S::Min(max_alpha, S::Exp(S::Max(p, S::Set1(-20.0f))));
-        const M valid = S::And(near, S::Ge(alpha, min_alpha));
-        const V t_next = S::Mul(t[c], S::Sub(one, alpha));
-        const M saturate = S::And(valid, S::Lt(t_next, t_min));  // not blended; lane is done
-        const M blend = S::AndNot(saturate, valid);
-        const V w = S::Mul(alpha, t[c]);
-        cr[c] = S::MaskFma(blend, w, S::Set1(r[kBandR][k]), cr[c]);
-        cg[c] = S::MaskFma(blend, w, S::Set1(r[kBandG][k]), cg[c]);
-        cb[c] = S::MaskFma(blend, w, S::Set1(r[kBandB][k]), cb[c]);
-        if constexpr (kDepth) cz[c] = S::MaskFma(blend, w, S::Set1(r[kBandZ][k]), cz[c]);
-        t[c] = S::Select(blend, t_next, t[c]);
-        active[c] = S::AndNot(saturate, active[c]);
-      }
+      p[c] = S::Fma(dx, S::Fma(a2, dx, q1[row]), q0[row]);  // power + ln o
+      near[c] = S::And(active[c], S::Ge(p[c], cutoff));
+      any_near = any_near || S::Any(near[c]);
+    }
+    if (!any_near) continue;
+    bool any_active = false;
+    for (int c = 0; c < kChains; ++c) {
+      const V alpha = S::Min(max_alpha, S::Exp(S::Max(p[c], S::Set1(-20.0f))));
+      const M valid = S::And(near[c], S::Ge(alpha, min_alpha));
+      const V t_next = S::Mul(t[c], S::Sub(one, alpha));
+      const M saturate = S::And(valid, S::Lt(t_next, t_min));  // not blended; lane is done
+      const M blend = S::AndNot(saturate, valid);
+      const V w = S::Mul(alpha, t[c]);
+      cr[c] = S::MaskFma(blend, w, S::Set1(r[kBandR][k]), cr[c]);
+      cg[c] = S::MaskFma(blend, w, S::Set1(r[kBandG][k]), cg[c]);
+      cb[c] = S::MaskFma(blend, w, S::Set1(r[kBandB][k]), cb[c]);
+      if constexpr (kDepth) cz[c] = S::MaskFma(blend, w, S::Set1(r[kBandZ][k]), cz[c]);
+      t[c] = S::Select(blend, t_next, t[c]);
+      active[c] = S::AndNot(saturate, active[c]);
       any_active = any_active || S::Any(active[c]);
     }
     if (!any_active) break;
