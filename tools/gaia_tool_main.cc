@@ -4,7 +4,7 @@
 //   gaia-tool contact-sheet --head-model procedural|FILE.npz [--size 384] --out sheet.png
 //   gaia-tool export-head --head-model procedural --out head.npz
 //   gaia-tool render-ply SCENE.ply|SCENE.splat --camera CAM.json [--background r,g,b]
-//                        [--sh-degree D] [--repeat N] --out OUT.png
+//                        [--sh-degree D] [--repeat N] [--threads T] --out OUT.png
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -30,6 +30,7 @@ ABSL_FLAG(std::string, camera, "", "camera JSON (render-ply)");
 ABSL_FLAG(std::string, background, "1,1,1", "background colour r,g,b (render-ply)");
 ABSL_FLAG(int, sh_degree, -1, "SH degree to render, 0..3; default the scene's (render-ply)");
 ABSL_FLAG(int, repeat, 1, "render N times and report the median time, 1..10000 (render-ply)");
+ABSL_FLAG(int, threads, 0, "render threads, 0 = all hardware threads (render-ply)");
 
 namespace gaia {
 namespace {
@@ -77,6 +78,7 @@ absl::Status RunRenderPlyCommand(const std::vector<char*>& args) {
   options.background = absl::GetFlag(FLAGS_background);
   options.sh_degree = absl::GetFlag(FLAGS_sh_degree);
   options.repeat = absl::GetFlag(FLAGS_repeat);
+  options.threads = absl::GetFlag(FLAGS_threads);
   ASSIGN_OR_RETURN(const RenderPlyResult result, RunRenderPly(options));
   std::printf("median_ms_per_frame=%.3f\n", result.median_ms_per_frame);
   std::printf("frames=%d gaussians=%d size=%dx%d kernel=%s\n", result.frames, result.gaussians,
@@ -118,7 +120,7 @@ int main(int argc, char** argv) {
       "gaia-tool contact-sheet --head-model procedural|FILE.npz [--size 384] --out sheet.png\n"
       "gaia-tool export-head --head-model procedural --out head.npz\n"
       "gaia-tool render-ply SCENE.ply|SCENE.splat --camera CAM.json [--background r,g,b] "
-      "[--sh-degree D] [--repeat N] --out OUT.png");
+      "[--sh-degree D] [--repeat N] [--threads T] --out OUT.png");
   std::vector<std::string> normalized = gaia::DashesToUnderscores(argc, argv);
   std::vector<char*> pointers;
   for (std::string& a : normalized) pointers.push_back(a.data());

@@ -96,6 +96,10 @@ absl::Status ValidateRenderPlyOptions(const RenderPlyOptions& options) {
     return absl::InvalidArgumentError(
         absl::StrFormat("--sh-degree: %d must be in [0, %d]", options.sh_degree, kMaxShDegree));
   }
+  if (options.threads < 0 || options.threads > kMaxRenderThreads) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "--threads: %d must be in [0, %d] (0 = all hardware threads)", options.threads, kMaxRenderThreads));
+  }
   if (options.repeat < 1 || options.repeat > kMaxRenderRepeat) {
     return absl::InvalidArgumentError(
         absl::StrFormat("--repeat: %d must be in [1, %d]", options.repeat, kMaxRenderRepeat));
@@ -112,7 +116,7 @@ absl::StatusOr<RenderPlyResult> RunRenderPly(const RenderPlyOptions& options) {
   RenderOptions render_options;
   render_options.background = background;
   render_options.sh_degree = options.sh_degree;
-  Renderer renderer;
+  Renderer renderer(options.threads);
   RenderOutput output;
   std::vector<double> ms;
   ms.reserve(options.repeat);

@@ -26,6 +26,7 @@
 namespace gaia {
 
 inline constexpr int kMaxRenderRepeat = 10000;
+inline constexpr int kMaxRenderThreads = 256;
 
 struct RenderPlyOptions {
   std::string scene_path;            // .ply or .splat (any case)
@@ -34,6 +35,7 @@ struct RenderPlyOptions {
   std::string background = "1,1,1";  // "r,g,b", three finite numbers (clamped in the PNG)
   int sh_degree = -1;                // 0..3, or −1 for the scene's degree
   int repeat = 1;                    // 1..kMaxRenderRepeat
+  int threads = 0;                   // render threads, 1..kMaxRenderThreads; 0 = all hardware threads
 };
 
 struct RenderPlyResult {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 
@@ -86,6 +87,20 @@ TEST(RenderPly, WritesThePngAtTheCameraSize) {
   EXPECT_NEAR(corner.z(), SrgbToLinear(153 / 255.0f), 1e-4);
 }
 
+TEST(RenderPly, ThreadCountDoesNotChangeTheImage) {
+  const Files f = WriteInputs();
+  const std::string one = (f.dir / "one.png").string(), all = (f.dir / "all.png").string();
+  ASSERT_EQ(RunTool("render-ply " + f.ply + " --camera " + f.camera + " --threads 1 --out " + one).exit_code, 0);
+  ASSERT_EQ(RunTool("render-ply " + f.ply + " --camera " + f.camera + " --out " + all).exit_code, 0);
+  auto read = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string a = read(one), b = read(all);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
 TEST(RenderPly, RepeatPrintsTheMedianFrameTime) {
   const Files f = WriteInputs();
   const std::string out = (f.dir / "out.png").string();
@@ -144,6 +159,7 @@ TEST(RenderPly, RejectsBadFlagsAndInputs) {
       {"render-ply " + f.dir.string() + "/scene.obj" + good, "must end in .ply or .splat"},
       {"render-ply " + f.ply + good + " --repeat 0", "--repeat: 0 must be in [1, 10000]"},
       {"render-ply " + f.ply + good + " --repeat 10001", "--repeat: 10001 must be in [1, 10000]"},
+      {"render-ply " + f.ply + good + " --threads -1", "--threads: -1 must be in [0, 256]"},
       {"render-ply " + f.ply + good + " --sh-degree 4", "--sh-degree: 4 must be in [0, 3]"},
       {"render-ply " + f.ply + good + " --background 1,1", "--background: '1,1' must be three"},
       {"render-ply " + f.ply + good + " --background 1,nan,0",
