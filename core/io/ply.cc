@@ -355,10 +355,6 @@ absl::StatusOr<GaussianCloud> ParseBinary(absl::string_view bytes, const Header&
   for (size_t e = 0; e < vertex_index; ++e) {
     const Element& element = header.elements[e];
     if (element.count == 0) continue;
-    if (element.has_list) {
-      return PlyError(absl::StrCat("element '", element.name,
-                                   "' before 'vertex' has list properties (not supported)"));
-    }
     const size_t remaining = bytes.size() - offset;
     if (element.stride == 0 || element.count > remaining / element.stride) {
       return PlyError(
@@ -423,10 +419,6 @@ absl::StatusOr<GaussianCloud> ParseAscii(absl::string_view bytes, const Header& 
   for (size_t e = 0; e < vertex_index; ++e) {
     const Element& element = header.elements[e];
     if (element.count == 0) continue;
-    if (element.has_list) {
-      return PlyError(absl::StrCat("element '", element.name,
-                                   "' before 'vertex' has list properties (not supported)"));
-    }
     // Each value takes at least two bytes (a digit and a separator).
     const uint64_t per = element.properties.size();
     if (per == 0 || element.count > data.size() / (2 * per) + 1) {
@@ -498,6 +490,14 @@ absl::StatusOr<GaussianCloud> ParseGaussianPly(std::string_view input) {
         return PlyError(absl::StrCat("vertex property '", p.name,
                                      "' is a list (only scalar vertex properties are supported)"));
       }
+    }
+  }
+  // Records before 'vertex' are skipped by their fixed size, so they may not hold lists.
+  for (size_t e = 0; e < vertex_index; ++e) {
+    const Element& element = header.elements[e];
+    if (element.count > 0 && element.has_list) {
+      return PlyError(absl::StrCat("element '", element.name,
+                                   "' before 'vertex' has list properties (not supported)"));
     }
   }
   GaussianCloud cloud;

@@ -16,14 +16,12 @@ namespace {
 
 void Cull(ProjectedSplats& out, int i) { out.rects[i] = TileRect(); }
 
-// R(q) for a unit quaternion (w, x, y, z).
-Eigen::Matrix3f QuaternionToMatrix(const float* q) {
-  const float w = q[0], x = q[1], y = q[2], z = q[3];
-  Eigen::Matrix3f r;
-  r << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
-      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
-  return r;
+// R(q) for a unit quaternion (w, x, y, z), for one Gaussian (float) or eight (F8 lanes).
+template <typename T>
+void QuaternionToMatrix(const T& w, const T& x, const T& y, const T& z, T r[3][3]) {
+  r[0][0] = 1 - 2 * (y * y + z * z), r[0][1] = 2 * (x * y - w * z), r[0][2] = 2 * (x * z + w * y);
+  r[1][0] = 2 * (x * y + w * z), r[1][1] = 1 - 2 * (x * x + z * z), r[1][2] = 2 * (y * z - w * x);
+  r[2][0] = 2 * (x * z - w * y), r[2][1] = 2 * (y * z + w * x), r[2][2] = 1 - 2 * (x * x + y * y);
 }
 
 // Camera constants of a frame, in float.
@@ -145,8 +143,11 @@ void PreprocessOne(const GaussianCloud& cloud, const FrameConstants& k, int i, P
   const float ty = std::clamp(t.y() * inv_z, -k.lim_y, k.lim_y) * t.z();
   Eigen::Matrix<float, 2, 3> j;
   j << k.fx * inv_z, 0.0f, -k.fx * tx * inv_z * inv_z, 0.0f, k.fy * inv_z, -k.fy * ty * inv_z * inv_z;
+  const float* qi = &cloud.rotations[4 * i];
+  float rq[3][3];
+  QuaternionToMatrix(qi[0], qi[1], qi[2], qi[3], rq);
   const Eigen::Matrix<float, 2, 3> m =
-      (j * k.view_r) * QuaternionToMatrix(&cloud.rotations[4 * i]) *
+      (j * k.view_r) * Eigen::Map<const Eigen::Matrix<float, 3, 3, Eigen::RowMajor>>(&rq[0][0]) *
       Eigen::Vector3f(cloud.scales[3 * i], cloud.scales[3 * i + 1], cloud.scales[3 * i + 2]).asDiagonal();
   const Eigen::Matrix2f cov = m * m.transpose();
   const float a = cov(0, 0) + 0.3f, b = cov(0, 1), c = cov(1, 1) + 0.3f, det = a * c - b * b;
@@ -185,9 +186,8 @@ void PreprocessEight(const GaussianCloud& cloud, const FrameConstants& k, int i0
   }
   const float* q = &cloud.rotations[4 * i0];
   const F8 w = Lanes(q, 4, 0), x = Lanes(q, 4, 1), y = Lanes(q, 4, 2), z = Lanes(q, 4, 3);
-  const F8 rq[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
-                       {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
-                       {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+  F8 rq[3][3];
+  QuaternionToMatrix(w, x, y, z, rq);
   const float* sc = &cloud.scales[3 * i0];
   const F8 s[3] = {Lanes(sc, 3, 0), Lanes(sc, 3, 1), Lanes(sc, 3, 2)};
   F8 m[2][3];  // M = JW·R(q)·S
