@@ -10,8 +10,8 @@ PACKAGES=(
   libeigen3-dev libabsl-dev libzip-dev nlohmann-json3-dev libopenimageio-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # Python side of tests and tools (/usr/bin/python3)
-  python3 python3-numpy
+  # Python side of tests and tools (/usr/bin/python3; torch for the golden references)
+  python3 python3-numpy python3-torch
 )
 
 SUDO=""

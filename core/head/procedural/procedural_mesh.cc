@@ -4,16 +4,18 @@ namespace gaia::procedural {
 
 Eigen::Vector4d IslandRect(Island island) {
   switch (island) {
-    case Island::kFace: return {0.01, 0.39, 0.49, 0.99};
-    case Island::kScalp: return {0.51, 0.39, 0.99, 0.99};
-    case Island::kNeck: return {0.51, 0.26, 0.99, 0.37};
-    case Island::kLeftEar: return {0.01, 0.20, 0.12, 0.37};
-    case Island::kRightEar: return {0.13, 0.20, 0.24, 0.37};
-    case Island::kLeftEyeball: return {0.26, 0.26, 0.37, 0.37};
-    case Island::kRightEyeball: return {0.38, 0.26, 0.49, 0.37};
-    case Island::kMouthCavity: return {0.01, 0.01, 0.49, 0.18};
-    case Island::kUpperTeeth: return {0.51, 0.13, 0.99, 0.24};
-    case Island::kLowerTeeth: return {0.51, 0.01, 0.99, 0.12};
+    // The scalp's map leaves the face's longitudes free below the hairline (local u in [1/3,
+    // 2/3], v < 0.8445): the ears and eyeballs are packed into that hole.
+    case Island::kFace: return {0.004, 0.300, 0.600, 0.996};
+    case Island::kScalp: return {0.604, 0.004, 0.996, 0.996};
+    case Island::kNeck: return {0.304, 0.004, 0.600, 0.296};
+    case Island::kLeftEar: return {0.738, 0.007, 0.862, 0.207};
+    case Island::kRightEar: return {0.738, 0.211, 0.862, 0.411};
+    case Island::kLeftEyeball: return {0.738, 0.415, 0.862, 0.625};
+    case Island::kRightEyeball: return {0.738, 0.629, 0.862, 0.836};
+    case Island::kMouthCavity: return {0.004, 0.152, 0.300, 0.296};
+    case Island::kUpperTeeth: return {0.004, 0.078, 0.300, 0.148};
+    case Island::kLowerTeeth: return {0.004, 0.004, 0.300, 0.074};
     case Island::kCount: break;
   }
   return {0, 0, 0, 0};

@@ -71,7 +71,8 @@ struct Mesh {
   }
 };
 
-// Atlas rectangle [u0, v0, u1, v1] of an island; the rectangles are pairwise disjoint.
+// Atlas rectangle [u0, v0, u1, v1] of an island. Islands never overlap: the rectangles are
+// disjoint except that the scalp's holds the ears' and eyeballs' in the part its map leaves empty.
 Eigen::Vector4d IslandRect(Island island);
 
 void BuildSkin(Mesh& mesh);        // first: defines eye centres, the mouth rim, ear anchors

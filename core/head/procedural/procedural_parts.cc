@@ -23,8 +23,9 @@ void BuildEyeball(Mesh& mesh, int eye) {
     return Vec3d(c.x() + r * std::sin(theta) * std::cos(alpha),
                  c.y() + r * std::sin(theta) * std::sin(alpha), c.z() + r * std::cos(theta));
   };
+  // Polar UV disc, radius ∝ (θ/π)^0.55: more texels on the iris and pupil, fewer at the back.
   auto uv = [&](int k, double m) {
-    const double r = 0.5 * k / kRings, alpha = 2 * kPi * m / kSegments;
+    const double r = 0.5 * std::pow(static_cast<double>(k) / kRings, 0.55), alpha = 2 * kPi * m / kSegments;
     return mesh.AddUv(island, {0.5 + r * std::cos(alpha), 0.5 + r * std::sin(alpha)});
   };
   VertexInfo v;
