@@ -5,6 +5,10 @@
 //   gaia-tool export-head --head-model procedural --out head.npz
 //   gaia-tool render-ply SCENE.ply|SCENE.splat --camera CAM.json [--background r,g,b]
 //                        [--sh-degree D] [--repeat N] [--threads T] --out OUT.png
+//   gaia-tool render --head-model procedural|FILE.npz --seed S [--params PARAMS.json]
+//                    [--camera CAM.json | --yaw --pitch --radius] [--resolution R] --out x.png
+//   gaia-tool export-ply --head-model procedural|FILE.npz --seed S [--params PARAMS.json] --out x.ply
+//   gaia-tool avatar-sheet --kind grid|turn [--seed S] [--resolution R] --out sheet.png
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -19,6 +23,7 @@
 #include "core/io/flame_params_json.h"
 #include "core/io/obj.h"
 #include "core/util/status_macros.h"
+#include "tools/avatar_command.h"
 #include "tools/head_preview.h"
 #include "tools/render_ply_command.h"
 
@@ -31,6 +36,14 @@ ABSL_FLAG(std::string, background, "1,1,1", "background colour r,g,b (render-ply
 ABSL_FLAG(int, sh_degree, -1, "SH degree to render, 0..3; default the scene's (render-ply)");
 ABSL_FLAG(int, repeat, 1, "render N times and report the median time, 1..10000 (render-ply)");
 ABSL_FLAG(int, threads, 0, "render threads, 0 = all hardware threads (render-ply)");
+ABSL_FLAG(uint64_t, seed, 0, "identity seed (render, export-ply; first identity of avatar-sheet)");
+ABSL_FLAG(double, yaw, 0.0, "orbit camera yaw, radians (render)");
+ABSL_FLAG(double, pitch, 0.0, "orbit camera pitch, radians (render)");
+ABSL_FLAG(double, radius, 1.0, "orbit distance as a multiple of the default framing (render)");
+ABSL_FLAG(int, resolution, 512, "image size of the orbit camera, 16..4096 (render, avatar-sheet)");
+ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (render, export-ply, avatar-sheet)");
+ABSL_FLAG(bool, nearest_blendweight, false, "skin with the nearest vertex's weights (Table 2 ablation)");
+ABSL_FLAG(std::string, kind, "grid", "avatar-sheet: grid (6 identities x 4 expressions) or turn");
 
 namespace gaia {
 namespace {
@@ -86,18 +99,41 @@ absl::Status RunRenderPlyCommand(const std::vector<char*>& args) {
   return absl::OkStatus();
 }
 
+AvatarCommandOptions AvatarOptionsFromFlags() {
+  AvatarCommandOptions o;
+  o.head_model = absl::GetFlag(FLAGS_head_model);
+  o.seed = absl::GetFlag(FLAGS_seed);
+  o.params_path = absl::GetFlag(FLAGS_params);
+  o.camera_path = absl::GetFlag(FLAGS_camera);
+  o.yaw = absl::GetFlag(FLAGS_yaw);
+  o.pitch = absl::GetFlag(FLAGS_pitch);
+  o.radius = absl::GetFlag(FLAGS_radius);
+  o.resolution = absl::GetFlag(FLAGS_resolution);
+  o.uv_resolution = absl::GetFlag(FLAGS_uv_resolution);
+  o.nearest_blendweight = absl::GetFlag(FLAGS_nearest_blendweight);
+  o.background = absl::GetFlag(FLAGS_background);
+  o.kind = absl::GetFlag(FLAGS_kind);
+  o.out_path = absl::GetFlag(FLAGS_out);
+  return o;
+}
+
 absl::Status Run(const std::vector<char*>& args) {
   if (args.size() >= 2 && std::string(args[1]) == "render-ply") return RunRenderPlyCommand(args);
   if (args.size() != 2) {
     return absl::InvalidArgumentError(
-        "expected one command: mesh, contact-sheet, export-head or render-ply");
+        "expected one command: mesh, contact-sheet, export-head, render-ply, render, export-ply "
+        "or avatar-sheet");
   }
   const std::string command = args[1];
   if (command == "mesh") return RunMesh();
   if (command == "contact-sheet") return RunContactSheet();
   if (command == "export-head") return RunExportHead();
+  if (command == "render") return RunAvatarRender(AvatarOptionsFromFlags());
+  if (command == "export-ply") return RunAvatarExportPly(AvatarOptionsFromFlags());
+  if (command == "avatar-sheet") return RunAvatarSheet(AvatarOptionsFromFlags());
   return absl::InvalidArgumentError("unknown command '" + command +
-                                    "' (expected mesh, contact-sheet, export-head or render-ply)");
+                                    "' (expected mesh, contact-sheet, export-head, render-ply, "
+                                    "render, export-ply or avatar-sheet)");
 }
 
 // The command lines spell flags with dashes (--head-model); Abseil names them with underscores.
@@ -120,7 +156,13 @@ int main(int argc, char** argv) {
       "gaia-tool contact-sheet --head-model procedural|FILE.npz [--size 384] --out sheet.png\n"
       "gaia-tool export-head --head-model procedural --out head.npz\n"
       "gaia-tool render-ply SCENE.ply|SCENE.splat --camera CAM.json [--background r,g,b] "
-      "[--sh-degree D] [--repeat N] [--threads T] --out OUT.png");
+      "[--sh-degree D] [--repeat N] [--threads T] --out OUT.png\n"
+      "gaia-tool render --head-model procedural|FILE.npz --seed S [--params PARAMS.json] "
+      "[--camera CAM.json | --yaw Y --pitch P --radius R] [--resolution R] [--uv-resolution T] "
+      "[--nearest-blendweight] [--background r,g,b] --out x.png\n"
+      "gaia-tool export-ply --head-model procedural|FILE.npz --seed S [--params PARAMS.json] "
+      "[--uv-resolution T] --out x.ply\n"
+      "gaia-tool avatar-sheet --kind grid|turn [--seed S] [--resolution R] --out sheet.png");
   std::vector<std::string> normalized = gaia::DashesToUnderscores(argc, argv);
   std::vector<char*> pointers;
   for (std::string& a : normalized) pointers.push_back(a.data());

@@ -11,6 +11,7 @@
 //   pool.ParallelFor(num_tiles, [&](int tile, int worker) { Rasterize(tile, scratch[worker]); });
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -69,5 +70,17 @@ class ThreadPool {
   int busy_ = 0;
   bool stop_ = false;
 };
+
+// Runs fn(begin, end) over [0, n) in chunks on `pool` (or inline when null).
+template <typename F>
+void ForChunks(ThreadPool* pool, int n, int chunk, F&& fn) {
+  const int chunks = (n + chunk - 1) / chunk;
+  auto body = [&](int c, int) { fn(c * chunk, std::min(n, (c + 1) * chunk)); };
+  if (pool == nullptr) {
+    for (int c = 0; c < chunks; ++c) body(c, 0);
+  } else {
+    pool->ParallelFor(chunks, body);
+  }
+}
 
 }  // namespace gaia

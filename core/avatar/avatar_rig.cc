@@ -1,0 +1,82 @@
+#include "core/avatar/avatar_rig.h"
+
+#include "core/util/status_macros.h"
+
+namespace gaia {
+namespace {
+
+bool ReadsMask(const BilinearTaps& taps, const TexelMask& mask) {
+  for (int k = 0; k < 4; ++k) {
+    if (taps.weight[k] != 0.0f && mask[taps.texel[k]]) return true;
+  }
+  return false;
+}
+
+void BindSkinning(const HeadModel& head, AvatarRig& rig) {
+  const UvBindings& b = *rig.bindings;
+  rig.blend_weights.resize(b.size());
+  rig.single_joint.assign(b.size(), -1);
+  rig.nearest_vertex.resize(b.size());
+  for (int g = 0; g < b.size(); ++g) {
+    Eigen::Matrix<float, kNumJoints, 1> w = Eigen::Matrix<float, kNumJoints, 1>::Zero();
+    int nearest = 0;
+    for (int k = 0; k < 3; ++k) {
+      w += b.bary[g][k] * head.weights.row(b.vertices[g][k]).transpose();
+      if (b.bary[g][k] > b.bary[g][nearest]) nearest = k;
+    }
+    rig.blend_weights[g] = w;
+    rig.nearest_vertex[g] = b.vertices[g][nearest];
+    int j;
+    if (w.maxCoeff(&j) >= 1.0f - 1e-6f) rig.single_joint[g] = j;
+  }
+  if (!head.has_eyelids()) return;
+  for (int g = 0; g < b.size(); ++g) {
+    const Vec3f l = InterpolateVertices(b, g, head.l_eyelid);
+    const Vec3f r = InterpolateVertices(b, g, head.r_eyelid);
+    if (l.squaredNorm() > 0.0f || r.squaredNorm() > 0.0f) rig.eyelids.push_back({g, l, r});
+  }
+}
+
+}  // namespace
+
+std::shared_ptr<const AvatarRig> AssembleAvatarRig(std::shared_ptr<const HeadModel> head,
+                                                   std::shared_ptr<const UvBindings> bindings,
+                                                   std::shared_ptr<const UvBindings> map_bindings) {
+  auto rig = std::make_shared<AvatarRig>();
+  rig->bindings = std::move(bindings);
+  rig->map_bindings = std::move(map_bindings);
+  rig->masks = BuildUvMasks(*head, *rig->map_bindings);
+  rig->taps = BindingTaps(*rig->bindings, rig->map_resolution());
+  for (int g = 0; g < rig->bindings->size(); ++g) {
+    if (ReadsMask(rig->taps[g], rig->masks.face)) rig->expression_gaussians.push_back(g);
+  }
+  BindSkinning(*head, *rig);
+  rig->head = std::move(head);
+  return rig;
+}
+
+absl::StatusOr<std::shared_ptr<const AvatarRig>> BuildAvatarRig(std::shared_ptr<const HeadModel> head,
+                                                                 int sample_resolution,
+                                                                 int map_resolution) {
+  ASSIGN_OR_RETURN(UvBindings samples, RasterizeUvBindings(*head, sample_resolution));
+  auto bindings = std::make_shared<const UvBindings>(std::move(samples));
+  std::shared_ptr<const UvBindings> map_bindings = bindings;
+  if (map_resolution != sample_resolution) {
+    ASSIGN_OR_RETURN(UvBindings maps, RasterizeUvBindings(*head, map_resolution));
+    map_bindings = std::make_shared<const UvBindings>(std::move(maps));
+  }
+  return AssembleAvatarRig(std::move(head), std::move(bindings), std::move(map_bindings));
+}
+
+absl::StatusOr<std::shared_ptr<const AvatarRig>> AvatarRigCache::Get(
+    std::shared_ptr<const HeadModel> head, int sample_resolution, int map_resolution) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto key = std::make_tuple(head.get(), sample_resolution, map_resolution);
+  auto it = rigs_.find(key);
+  if (it != rigs_.end()) return it->second;
+  ASSIGN_OR_RETURN(auto rig, BuildAvatarRig(std::move(head), sample_resolution, map_resolution));
+  rigs_.emplace(key, rig);
+  return rig;
+}
+
+}  // namespace gaia

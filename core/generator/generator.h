@@ -1,0 +1,82 @@
+// File: generator.h
+//
+// The two-branch generator interface (GAIA Sec. 3.2.3, Eq. 4–6), shared by the procedural
+// generator (the embedded default) and neural ones:
+//
+//   identity branch    w_s = M(z, π, β),  Ā = B_s(w_s)      once per identity, cached (Eq. 4)
+//   expression branch  δA = B_e(w_s, ψ)                      every frame (Eq. 5)
+//   composition        A = Ā + M ⊙ δA                        by the avatar, not the generator (Eq. 6)
+//
+// The generator never applies M itself: the avatar reads δA only inside M (and position/scale
+// channels only inside the mouth region), so disentanglement outside M is structural.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/avatar/activation.h"
+#include "core/avatar/attribute_maps.h"
+
+namespace gaia {
+
+struct PosedHead;
+class ThreadPool;
+
+// EG3D's 25-value camera label: cam2world 4×4 row-major (OpenCV axes) then the normalized
+// intrinsics 3×3. The default is GGHead's frontal conditioning camera at distance 2.7.
+std::array<float, 25> FrontalCameraLabel();
+
+struct IdentitySpec {
+  uint64_t seed = 0;               // used when z is empty
+  std::vector<float> z;            // explicit latent; its length is the generator's z_dim
+  std::vector<float> beta;         // FLAME shape β (≤ the head's n_shape; zero-padded)
+  std::array<float, 25> camera = FrontalCameraLabel();  // π, the mapping's camera conditioning
+  float truncation = 0.7f;         // ψ_trunc: w = lerp(w_avg, w, truncation)
+};
+
+// The identity branch's output: everything per-identity a frame needs.
+struct GeneratedIdentity {
+  std::vector<float> w_s;          // identity latent (neural: mapped w; procedural: trait vector)
+  std::vector<float> beta;         // β, zero-padded to the head's n_shape
+  AttributeMaps maps;              // Ā, raw (pre-activation) attributes
+};
+
+// One frame's input to the expression branch.
+struct ExpressionInput {
+  std::span<const float> expr;             // ψ (any length ≤ the head's n_expr)
+  std::array<float, 3> jaw_pose{};
+  std::array<float, 2> eyelids{};
+  const PosedHead* posed = nullptr;        // this frame's posed head (β, ψ, θ); may be read
+  ThreadPool* pool = nullptr;              // threads the branch may use (null: its own thread)
+};
+
+// Per-stream state of the expression branch (buffers reused across frames).
+class ExpressionBranch {
+ public:
+  virtual ~ExpressionBranch() = default;
+  // Writes δA (raw, same layout as Ā) for every channel of every texel of the face mask M;
+  // texels outside M are never read and may hold anything.
+  virtual void Generate(const ExpressionInput& input, AttributeMaps& delta) = 0;
+};
+
+class Generator {
+ public:
+  virtual ~Generator() = default;
+  virtual std::string_view kind() const = 0;                  // "procedural", "neural", ...
+  virtual int resolution() const = 0;                         // T of the maps it writes
+  virtual const ActivationConstants& activation() const = 0;
+  // INVALID_ARGUMENT naming the field for a malformed spec. Deterministic: the same spec gives
+  // bit-identical output on every machine and thread count.
+  // `pool` (may be null) lends threads to the work.
+  virtual absl::StatusOr<GeneratedIdentity> GenerateIdentity(const IdentitySpec& spec,
+                                                             ThreadPool* pool) const = 0;
+  virtual std::unique_ptr<ExpressionBranch> NewExpressionBranch(
+      std::shared_ptr<const GeneratedIdentity> identity) const = 0;
+};
+
+}  // namespace gaia

@@ -1,0 +1,244 @@
+#include "core/generator/procedural/appearance_painter.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace gaia {
+namespace {
+
+Vec3f Lerp(const Vec3f& a, const Vec3f& b, float t) { return a + (b - a) * t; }
+
+float Blob(float dx, float dy, float radius_sq) { return std::exp(-(dx * dx + dy * dy) / radius_sq); }
+
+// Piecewise-linear interpolation through (x, y) knots sorted by x.
+template <size_t N>
+float Knots(const std::array<std::pair<float, float>, N>& k, float x) {
+  if (x <= k[0].first) return k[0].second;
+  for (size_t i = 1; i < N; ++i) {
+    if (x <= k[i].first) {
+      const float t = (x - k[i - 1].first) / (k[i].first - k[i - 1].first);
+      return k[i - 1].second + t * (k[i].second - k[i - 1].second);
+    }
+  }
+  return k[N - 1].second;
+}
+
+Vec3f TangentPart(const Vec3f& v, const Vec3f& n) { return v - n * n.dot(v); }
+
+}  // namespace
+
+AppearancePainter::AppearancePainter(const FaceAnchors& anchors, const IdentityTraits& traits)
+    : anchors_(anchors), traits_(traits), noise_(traits.noise_seed) {
+  head_centre_ = Vec3f(anchors.origin.x(), anchors.origin.y(), anchors.ears.z());
+  crown_ = anchors.ears + Vec3f(0, 1.5f, -0.5f) * anchors.unit;
+}
+
+PaintedGaussian AppearancePainter::Paint(const TexelSample& texel) const {
+  const Vec3f q = anchors_.ToHead(texel.template_position);
+  switch (texel.part) {
+    case TexelPart::kLeftEyeball: return PaintEyeball(texel, 0);
+    case TexelPart::kRightEyeball: return PaintEyeball(texel, 1);
+    case TexelPart::kTeeth: return PaintTeeth(texel, q);
+    case TexelPart::kMouthInterior: return PaintMouth(q);
+    default: break;
+  }
+  PaintedGaussian out = PaintSurface(texel, q);
+  if (texel.part == TexelPart::kSkin) PaintBrows(texel, q, out);
+  if (texel.part == TexelPart::kSkin || texel.part == TexelPart::kScalp || texel.part == TexelPart::kNeck) {
+    PaintHair(texel, q, out);
+  }
+  return out;
+}
+
+PaintedGaussian AppearancePainter::PaintSurface(const TexelSample& texel, const Vec3f& q) const {
+  const Vec3f& p = texel.template_position;
+  const float u = anchors_.unit;
+  PaintedGaussian out;
+  Vec3f albedo = traits_.skin * (1.0f + 0.07f * noise_.Fbm(p * 35.0f, 3));
+  const float front = SmoothStep(-0.2f, 0.4f, texel.normal.z());
+  // Redness: cheeks, nose tip, ears.
+  const Vec3f nose = anchors_.ToHead(anchors_.nose_tip);
+  float red = Blob(std::abs(q.x()) - 0.72f, q.y() + 0.55f, 0.09f) * front +
+              0.8f * Blob(q.x() - nose.x(), q.y() - nose.y(), 0.05f) * front;
+  if (texel.part == TexelPart::kEar) red = 0.7f;
+  albedo = albedo.cwiseProduct(Vec3f::Ones() + traits_.redness * std::min(red, 1.0f) * Vec3f(0.05f, -0.13f, -0.11f));
+  // Under-eye shadow, deeper with age.
+  const float under_eye = Blob(std::abs(q.x()) - 0.5f, q.y() + 0.3f, 0.025f) * front;
+  albedo = albedo.cwiseProduct(Vec3f::Ones() - (0.06f + 0.06f * traits_.age) * under_eye * Vec3f(1.0f, 1.1f, 0.8f));
+  // Pores and fine texture on the face.
+  albedo *= 1.0f + 0.045f * traits_.pores * noise_.At(p * 1100.0f) * front;
+  // Freckles across the nose and cheeks.
+  if (traits_.freckles > 0) {
+    const float band = Blob(std::abs(q.x()) - 0.4f, q.y() + 0.45f, 0.25f) * front;
+    const float spot = noise_.At(p * 900.0f + Vec3f(3.7f, 1.3f, 8.1f));
+    const float freckle = SmoothStep(0.62f - 0.4f * traits_.freckles * band, 0.7f - 0.4f * traits_.freckles * band, spot);
+    albedo = Lerp(albedo, albedo.cwiseProduct(Vec3f(0.8f, 0.68f, 0.58f)), freckle * band);
+  }
+  // Beard shadow: upper lip, chin, jaw and under the chin.
+  if (traits_.stubble > 0 && texel.part != TexelPart::kEar) {
+    const float azimuth = std::abs(std::atan2(p.x() - head_centre_.x(), p.z() - head_centre_.z()));
+    const float area = SmoothStep(-0.78f, -1.0f, q.y()) * (1.0f - SmoothStep(1.05f, 1.3f, azimuth)) *
+                       (1.0f - SmoothStep(-2.4f, -2.9f, q.y())) *
+                       (1.0f - texel.lips_share);
+    const float density = traits_.stubble * area * (0.65f + 0.35f * noise_.At(p * 1500.0f));
+    albedo = Lerp(albedo, albedo.cwiseProduct(Vec3f(0.55f, 0.55f, 0.6f)) + 0.15f * traits_.hair, 0.6f * density);
+  }
+  // Lips, with a darker seam along the mouth slit.
+  const float lips = SmoothStep(0.2f, 0.8f, texel.lips_share);
+  if (lips > 0) {
+    const Vec3f lip = traits_.lips * (1.0f + 0.06f * noise_.At(Vec3f(p.x() * 2500.0f, p.y() * 300.0f, p.z() * 300.0f)));
+    albedo = Lerp(albedo, lip, lips);
+  }
+  const Vec3f mouth = anchors_.ToHead(anchors_.mouth);
+  const float seam = (1.0f - SmoothStep(0.02f, 0.06f, std::abs(q.y() - mouth.y()))) *
+                     (1.0f - SmoothStep(0.9f, 1.1f, std::abs(q.x() - mouth.x()) * u / anchors_.mouth_half_width)) * front;
+  albedo *= 1.0f - 0.3f * seam;
+  // Lash lines on the lid margins around each eyeball.
+  for (int eye = 0; eye < 2; ++eye) {
+    const Vec3f d = p - anchors_.eye[eye];
+    const float gap = (d.norm() - anchors_.eyeball_radius) / u;
+    if (gap > 0.04f || std::abs(d.x()) > 0.26f * u || d.z() < 0) continue;
+    const float margin = 1.0f - SmoothStep(0.008f, 0.035f, gap);
+    albedo *= 1.0f - (d.y() > -0.1f * u ? 0.8f : 0.35f) * margin;
+  }
+  if (texel.part == TexelPart::kNeck) {
+    const float under_jaw = SmoothStep(-3.3f, -2.3f, q.y()) * SmoothStep(-0.5f, 0.3f, texel.normal.z() + 0.3f);
+    albedo *= 0.95f * (1.0f - 0.28f * under_jaw);
+  }
+  out.albedo = albedo;
+  out.sheen = 0.22f;
+  return out;
+}
+
+void AppearancePainter::PaintBrows(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const {
+  if (texel.normal.z() < 0.15f) return;
+  const float x = std::abs(q.x());
+  if (x < 0.05f || x > 1.05f) return;
+  const float t = (x - 0.12f) / 0.83f;  // 0 at the inner end, 1 at the tail
+  const float centre = 0.38f + 0.11f * traits_.brow_arch * (1.0f - Square((t - 0.55f) / 0.55f)) - 0.04f * t;
+  const float width = traits_.brow_thickness * (1.15f - 0.65f * Clamp(t, 0.0f, 1.0f));
+  const float along = SmoothStep(-0.05f, 0.06f, t) * (1.0f - SmoothStep(0.9f, 1.02f, t));
+  float density = (1.0f - SmoothStep(0.55f * width, width, std::abs(q.y() - centre))) * along;
+  if (density <= 0) return;
+  const Vec3f& p = texel.template_position;
+  const float strands = noise_.At(Vec3f(p.x() * 300.0f, p.y() * 1400.0f, p.z() * 1400.0f));
+  density *= Clamp(0.7f + 0.5f * strands, 0.0f, 1.0f);
+  out.albedo = Lerp(out.albedo, traits_.brow * (0.85f + 0.3f * strands), 0.9f * density);
+  // Hairs run outward along the brow, rising at the inner end.
+  const float side = q.x() > 0 ? 1.0f : -1.0f;
+  const Vec3f direction = TangentPart(Vec3f(side, 0.25f * (1.0f - t), 0.0f), texel.normal);
+  if (direction.norm() > 1e-6f && density > 0.3f) {
+    out.first_axis = direction.normalized();
+    out.scale_factor = Vec3f(2.2f, 1.0f, 0.4f);
+  }
+  out.offset += texel.normal * (0.0007f * density);
+}
+
+float AppearancePainter::HairlineHeight(float azimuth, const Vec3f& p) const {
+  const float recess = traits_.hair_style == HairStyle::kReceding ? 0.4f : 0.06f;
+  const float hl = traits_.hairline;
+  const std::array<std::pair<float, float>, 10> knots = {{
+      {0.0f, hl}, {0.4f, hl + 0.5f * recess}, {0.7f, hl + recess}, {0.95f, hl - 0.12f}, {1.15f, -0.05f},
+      {1.32f, -0.45f}, {1.42f, 0.3f}, {1.75f, 0.3f}, {2.05f, traits_.nape + 0.5f}, {3.1416f, traits_.nape}}};
+  return Knots(knots, azimuth) + 0.06f * noise_.At(p * 180.0f);
+}
+
+void AppearancePainter::PaintHair(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const {
+  const Vec3f& p = texel.template_position;
+  const float azimuth = std::abs(std::atan2(p.x() - head_centre_.x(), p.z() - head_centre_.z()));
+  const float line = HairlineHeight(azimuth, p);
+  float coverage = SmoothStep(line - 0.04f, line + 0.04f, q.y());
+  if (traits_.hair_style == HairStyle::kReceding) {
+    coverage *= 0.15f + 0.85f * SmoothStep(0.7f, 1.1f, (p - crown_).norm() / anchors_.unit);  // thin crown
+  }
+  if (coverage <= 0) return;
+  // Flow: away from the crown, and away from the parting on the front of the head.
+  Vec3f flow = p - crown_;
+  if (traits_.hair_style == HairStyle::kSidePart && q.y() > 0.5f && q.z() > -1.8f) {
+    const float part_x = 0.35f * traits_.part_side;
+    flow += Vec3f((q.x() > part_x ? 1.0f : -1.0f) * 0.05f, 0, 0.02f);
+  }
+  flow = TangentPart(flow, texel.normal);
+  flow = flow.norm() > 1e-6f ? flow.normalized() : texel.tangent;
+  const Vec3f s = p * 600.0f;
+  const float strands = noise_.At(s - 0.92f * flow * flow.dot(s));
+  const float sun = SmoothStep(0.4f, 1.3f, q.y());
+  Vec3f hair = traits_.hair * (0.72f + 0.38f * strands) * (1.0f + 0.18f * sun);
+  const bool buzz = traits_.hair_style == HairStyle::kBuzz;
+  out.albedo = Lerp(out.albedo, hair, coverage * (buzz ? 0.7f : 0.97f));
+  const float thickness = traits_.hair_volume * SmoothStep(line, line + 0.5f, q.y()) *
+                          (0.2f + 0.8f * SmoothStep(0.0f, 1.3f, q.y()));
+  out.offset = texel.normal * thickness + flow * (0.2f * thickness);
+  const float spread = 1.0f + thickness / (1.2f * anchors_.unit);
+  // Strands elongate along the flow, except at the crown where the flow turns.
+  const float elongation = 1.0f + 1.6f * SmoothStep(0.15f, 0.5f, (p - crown_).norm() / anchors_.unit);
+  if (coverage > 0.5f) {
+    out.first_axis = flow;
+    out.scale_factor = buzz ? Vec3f(1.6f, 1.2f, 0.4f) : Vec3f(elongation * spread, 1.15f * spread, 0.5f);
+    out.max_scale = 0.1f * anchors_.unit;
+  }
+  out.sheen = 0.3f;
+}
+
+PaintedGaussian AppearancePainter::PaintEyeball(const TexelSample& texel, int eye) const {
+  PaintedGaussian out;
+  const Vec3f d = (texel.template_position - anchors_.eye[eye]).normalized();
+  const float theta = std::acos(Clamp(d.z(), -1.0f, 1.0f));
+  const float alpha = std::atan2(d.y(), d.x());
+  const float r = anchors_.eyeball_radius;
+  const float theta_iris = std::asin(std::min(0.95f, 0.093f * anchors_.unit / r));
+  const float theta_pupil = std::asin(std::min(0.9f, 0.027f * anchors_.unit / r));
+  Vec3f sclera = Vec3f(0.93f, 0.9f, 0.87f) * (1.0f - 0.08f * SmoothStep(0.8f, 1.5f, theta));
+  sclera = sclera.cwiseProduct(Vec3f(1.0f, 0.97f, 0.96f));
+  const float fibres = noise_.At(Vec3f(std::cos(alpha) * 14.0f, std::sin(alpha) * 14.0f, theta * 30.0f));
+  Vec3f iris = traits_.iris * (0.8f + 0.4f * fibres);
+  iris = Lerp(iris, traits_.iris * 1.5f, 0.35f * (1.0f - SmoothStep(0.0f, 0.12f, std::abs(theta - 1.7f * theta_pupil))));
+  iris *= 1.0f - 0.6f * SmoothStep(theta_iris - 0.1f, theta_iris, theta);
+  Vec3f colour = Lerp(iris, sclera, SmoothStep(theta_iris - 0.02f, theta_iris + 0.03f, theta));
+  colour = Lerp(Vec3f(0.02f, 0.02f, 0.025f), colour, SmoothStep(theta_pupil - 0.02f, theta_pupil + 0.02f, theta));
+  const Vec3f catchlight = Vec3f(0.3f, 0.35f, 1.0f).normalized();
+  colour = Lerp(colour, Vec3f::Constant(0.97f), 1.0f - SmoothStep(0.05f, 0.09f, std::acos(Clamp(d.dot(catchlight), -1.0f, 1.0f))));
+  colour *= 1.0f - 0.3f * SmoothStep(0.2f, 0.75f, d.y());  // the upper lid's shadow
+  out.albedo = colour;
+  out.scale_factor = Vec3f(1.3f, 1.3f, 0.3f);
+  out.sheen = 0.08f;
+  out.shading = 0.45f;
+  return out;
+}
+
+PaintedGaussian AppearancePainter::PaintTeeth(const TexelSample& texel, const Vec3f& q) const {
+  PaintedGaussian out;
+  const Vec3f& p = texel.template_position;
+  const Vec3f arch = anchors_.mouth - Vec3f(0, 0, 0.45f * anchors_.unit);
+  const float phi = std::atan2(p.x() - arch.x(), p.z() - arch.z());
+  const float tooth = phi / 0.2f + 0.5f;
+  const float gap = 1.0f - SmoothStep(0.03f, 0.1f, std::abs(tooth - std::round(tooth)));
+  Vec3f colour = Vec3f(0.93f, 0.9f, 0.82f) * (1.0f - 0.35f * SmoothStep(0.5f, 1.3f, std::abs(phi)));
+  colour *= 1.0f - 0.45f * gap;
+  const Vec3f mouth = anchors_.ToHead(anchors_.mouth);
+  const float gum = SmoothStep(0.1f, 0.14f, std::abs(q.y() - mouth.y()));
+  out.albedo = Lerp(colour, Vec3f(0.72f, 0.38f, 0.4f), gum);
+  out.scale_factor = Vec3f(1.3f, 1.3f, 0.3f);
+  out.sheen = 0.25f;
+  out.shading = 0.7f;
+  return out;
+}
+
+PaintedGaussian AppearancePainter::PaintMouth(const Vec3f& q) const {
+  PaintedGaussian out;
+  const Vec3f mouth = anchors_.ToHead(anchors_.mouth);
+  const float depth = mouth.z() - q.z();
+  Vec3f colour = Lerp(Vec3f(0.5f, 0.22f, 0.23f), Vec3f(0.16f, 0.04f, 0.05f), SmoothStep(0.05f, 0.6f, depth));
+  if (q.y() < mouth.y() - 0.08f && depth > 0.12f) {
+    const Vec3f tongue = Vec3f(0.62f, 0.3f, 0.3f) * (1.0f - 0.55f * SmoothStep(0.2f, 0.9f, depth));
+    colour = Lerp(colour, tongue, 0.85f);
+  }
+  out.albedo = colour;
+  out.scale_factor = Vec3f(1.35f, 1.35f, 0.35f);
+  out.sheen = 0.1f;
+  out.shading = 0.5f;
+  return out;
+}
+
+}  // namespace gaia

@@ -1,0 +1,95 @@
+#include "core/generator/procedural/identity_traits.h"
+
+#include <array>
+#include <cmath>
+
+#include "core/util/rng.h"
+
+namespace gaia {
+namespace {
+
+Vec3f Lerp(const Vec3f& a, const Vec3f& b, float t) { return a + (b - a) * t; }
+
+template <size_t N>
+Vec3f Pick(SplitMix64& rng, const std::array<Vec3f, N>& palette) {
+  return palette[static_cast<size_t>(rng.Uniform() * N) % N];
+}
+
+float U(SplitMix64& rng, float lo, float hi) { return static_cast<float>(rng.Uniform(lo, hi)); }
+
+}  // namespace
+
+IdentityTraits DrawIdentityTraits(uint64_t seed) {
+  SplitMix64 rng(seed ^ 0x5EED0F1DE7717ull);
+  IdentityTraits t;
+  t.noise_seed = rng.NextU64();
+  // Skin: a melanin axis from light to deep brown, with a warm/olive/rosy undertone.
+  const float melanin = static_cast<float>(std::pow(rng.Uniform(), 1.3));
+  const Vec3f light(0.97f, 0.80f, 0.70f), medium(0.78f, 0.56f, 0.42f), deep(0.40f, 0.25f, 0.17f);
+  Vec3f skin = melanin < 0.5f ? Lerp(light, medium, melanin * 2) : Lerp(medium, deep, melanin * 2 - 1);
+  const std::array<Vec3f, 3> undertones = {Vec3f(1.02f, 0.99f, 0.96f), Vec3f(0.99f, 1.01f, 0.96f),
+                                           Vec3f(1.03f, 0.97f, 0.99f)};
+  t.skin = skin.cwiseProduct(Pick(rng, undertones));
+  t.redness = U(rng, 0.15f, 0.6f) * (1.0f - 0.6f * melanin);
+  t.freckles = rng.Uniform() < 0.3 ? U(rng, 0.3f, 1.0f) * (1.0f - melanin) : 0.0f;
+  t.pores = U(rng, 0.3f, 1.0f);
+  t.age = U(rng, 0.0f, 1.0f);
+  t.stubble = rng.Uniform() < 0.35 ? U(rng, 0.3f, 1.0f) : 0.0f;
+  // Hair: natural colours; grey with age.
+  const std::array<Vec3f, 7> hair = {Vec3f(0.05f, 0.04f, 0.035f), Vec3f(0.12f, 0.08f, 0.05f),
+                                     Vec3f(0.25f, 0.16f, 0.09f),  Vec3f(0.42f, 0.27f, 0.14f),
+                                     Vec3f(0.72f, 0.58f, 0.36f),  Vec3f(0.55f, 0.22f, 0.09f),
+                                     Vec3f(0.33f, 0.2f, 0.12f)};
+  t.hair = Pick(rng, hair);
+  if (t.age > 0.8f) t.hair = Lerp(t.hair, Vec3f(0.68f, 0.66f, 0.64f), (t.age - 0.8f) * 4.0f);
+  t.hair_style = static_cast<HairStyle>(rng.NextU64() % static_cast<uint64_t>(HairStyle::kCount));
+  t.hairline = U(rng, 0.62f, 0.85f) + (t.hair_style == HairStyle::kReceding ? 0.3f : 0.0f);
+  t.hair_volume = t.hair_style == HairStyle::kBuzz ? U(rng, 0.001f, 0.003f)
+                  : t.hair_style == HairStyle::kVolume ? U(rng, 0.016f, 0.026f)
+                                                       : U(rng, 0.006f, 0.014f);
+  t.part_side = rng.Uniform() < 0.5 ? 1.0f : -1.0f;
+  t.nape = t.hair_style == HairStyle::kVolume ? U(rng, -2.1f, -1.6f) : U(rng, -1.6f, -1.1f);
+  t.brow = Lerp(t.hair, Vec3f(0.06f, 0.045f, 0.035f), 0.4f);
+  t.brow_thickness = U(rng, 0.06f, 0.12f);
+  t.brow_arch = U(rng, 0.2f, 1.0f);
+  const std::array<Vec3f, 6> iris = {Vec3f(0.22f, 0.12f, 0.05f), Vec3f(0.38f, 0.22f, 0.08f),
+                                     Vec3f(0.42f, 0.38f, 0.18f), Vec3f(0.25f, 0.4f, 0.25f),
+                                     Vec3f(0.3f, 0.45f, 0.62f),  Vec3f(0.45f, 0.5f, 0.55f)};
+  t.iris = melanin > 0.6f ? iris[static_cast<size_t>(rng.Uniform() * 2) % 2] : Pick(rng, iris);
+  t.lips = Lerp(skin, skin.cwiseProduct(Vec3f(0.95f, 0.66f, 0.7f)) + Vec3f(0.03f, 0.01f, 0.02f), U(rng, 0.5f, 0.8f));
+  return t;
+}
+
+std::vector<float> IdentityTraits::ToLatent() const {
+  std::vector<float> w;
+  auto put3 = [&w](const Vec3f& v) { w.insert(w.end(), {v.x(), v.y(), v.z()}); };
+  for (int k = 0; k < 4; ++k) w.push_back(static_cast<float>((noise_seed >> (16 * k)) & 0xFFFF));  // exact
+  put3(skin);
+  w.insert(w.end(), {redness, freckles, pores, stubble, age});
+  put3(hair);
+  w.insert(w.end(), {static_cast<float>(hair_style), hairline, hair_volume, part_side, nape});
+  put3(brow);
+  w.insert(w.end(), {brow_thickness, brow_arch});
+  put3(iris);
+  put3(lips);
+  return w;
+}
+
+IdentityTraits IdentityTraits::FromLatent(const std::vector<float>& w) {
+  IdentityTraits t;
+  size_t i = 0;
+  auto get3 = [&]() { Vec3f v(w[i], w[i + 1], w[i + 2]); i += 3; return v; };
+  for (int k = 0; k < 4; ++k) t.noise_seed |= static_cast<uint64_t>(w[i++]) << (16 * k);
+  t.skin = get3();
+  t.redness = w[i++]; t.freckles = w[i++]; t.pores = w[i++]; t.stubble = w[i++]; t.age = w[i++];
+  t.hair = get3();
+  t.hair_style = static_cast<HairStyle>(static_cast<int>(w[i++]));
+  t.hairline = w[i++]; t.hair_volume = w[i++]; t.part_side = w[i++]; t.nape = w[i++];
+  t.brow = get3();
+  t.brow_thickness = w[i++]; t.brow_arch = w[i++];
+  t.iris = get3();
+  t.lips = get3();
+  return t;
+}
+
+}  // namespace gaia

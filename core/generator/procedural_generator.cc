@@ -1,0 +1,199 @@
+#include "core/generator/procedural_generator.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "absl/strings/str_format.h"
+#include "core/avatar/identity.h"
+#include "core/generator/procedural/appearance_painter.h"
+#include "core/generator/procedural/expression_creases.h"
+#include "core/generator/procedural/identity_traits.h"
+#include "core/generator/procedural/shaped_vertices.h"
+#include "core/head/flame_params.h"
+#include "core/render/sh.h"
+#include "core/util/status_macros.h"
+
+namespace gaia {
+namespace {
+
+// Cavity occlusion of each template vertex: how far the neighbours' mean lies above the vertex
+// along its normal, relative to the edge length (concave → darker), smoothed twice.
+std::vector<float> VertexOcclusion(const HeadModel& head) {
+  const int nv = head.num_vertices();
+  std::vector<std::vector<int>> neighbours(nv);
+  for (int f = 0; f < head.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      neighbours[head.faces(f, k)].push_back(head.faces(f, (k + 1) % 3));
+      neighbours[head.faces(f, k)].push_back(head.faces(f, (k + 2) % 3));
+    }
+  }
+  Points3f normals = Points3f::Zero(nv, 3);
+  for (int f = 0; f < head.num_faces(); ++f) {
+    const Vec3f a = head.v_template.row(head.faces(f, 0)), b = head.v_template.row(head.faces(f, 1)),
+                c = head.v_template.row(head.faces(f, 2));
+    for (int k = 0; k < 3; ++k) normals.row(head.faces(f, k)) += (b - a).cross(c - a).transpose();
+  }
+  std::vector<float> cavity(nv, 0.0f);
+  for (int v = 0; v < nv; ++v) {
+    if (neighbours[v].empty() || normals.row(v).norm() == 0) continue;
+    Vec3f mean = Vec3f::Zero();
+    float edge = 0;
+    for (int u : neighbours[v]) {
+      mean += head.v_template.row(u).transpose();
+      edge += (head.v_template.row(u) - head.v_template.row(v)).norm();
+    }
+    mean /= static_cast<float>(neighbours[v].size());
+    edge /= static_cast<float>(neighbours[v].size());
+    const Vec3f n = normals.row(v).normalized();
+    cavity[v] = edge > 0 ? n.dot(mean - head.v_template.row(v).transpose()) / edge : 0.0f;
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<float> smooth(nv);
+    for (int v = 0; v < nv; ++v) {
+      float sum = cavity[v];
+      for (int u : neighbours[v]) sum += cavity[u];
+      smooth[v] = sum / static_cast<float>(neighbours[v].size() + 1);
+    }
+    cavity.swap(smooth);
+  }
+  std::vector<float> occlusion(nv);
+  for (int v = 0; v < nv; ++v) occlusion[v] = 1.0f - Clamp(3.0f * cavity[v], 0.0f, 0.45f);
+  return occlusion;
+}
+
+// Soft key and fill light from the upper front, in the head's canonical frame.
+float BakedLight(const Vec3f& n) {
+  const Vec3f key = Vec3f(0.35f, 0.55f, 0.76f).normalized();
+  const Vec3f fill = Vec3f(-0.6f, 0.1f, 0.8f).normalized();
+  return 0.52f + 0.4f * std::max(0.0f, n.dot(key)) + 0.12f * std::max(0.0f, n.dot(fill));
+}
+
+// Painted attributes → the 22 raw channels of attribute_maps.h.
+void WriteRaw(const PaintedGaussian& paint, const TexelSample& texel, const Vec2f& spacing,
+              const ActivationConstants& k, float* raw) {
+  const Vec3f& n = texel.normal;
+  const float light = 1.0f + paint.shading * (BakedLight(n) * texel.occlusion - 1.0f);
+  const Vec3f lit = paint.albedo * light;
+  // SH band 1 adds −h·(d·n): brighter where the surface faces the camera (d = view direction).
+  const Vec3f h = paint.sheen * lit;
+  const Vec3f dc = lit - 0.6f * h;
+  for (int c = 0; c < 3; ++c) {
+    raw[kAttrColor + c] = InverseColorDc(dc[c], k);
+    raw[kAttrColor + 3 + c] = InverseColorCoefficient(h[c] * n.y() / kShC1, k);
+    raw[kAttrColor + 6 + c] = InverseColorCoefficient(-h[c] * n.z() / kShC1, k);
+    raw[kAttrColor + 9 + c] = InverseColorCoefficient(h[c] * n.x() / kShC1, k);
+  }
+  const bool custom_axis = paint.first_axis.squaredNorm() > 0;
+  const Vec3f a1 = custom_axis ? paint.first_axis : texel.tangent;
+  const Vec3f a2 = n.cross(a1).normalized();
+  const float s1 = custom_axis ? spacing.maxCoeff() : spacing.x();
+  const float s2 = custom_axis ? spacing.maxCoeff() : spacing.y();
+  const float limit = std::min(paint.max_scale, 0.9f * std::exp(-k.scale_max));
+  const Vec3f scale(std::min(limit, paint.scale_factor.x() * s1), std::min(limit, paint.scale_factor.y() * s2),
+                    std::min(limit, paint.scale_factor.z() * spacing.minCoeff()));
+  Mat3f frame;
+  frame << a1, a2, n;
+  const Vec3f rotation = InverseRotation(Eigen::Quaternionf(frame), k);
+  for (int i = 0; i < 3; ++i) {
+    raw[kAttrPosition + i] = InversePositionOffset(paint.offset[i], k);
+    raw[kAttrScale + i] = InverseScale(std::max(scale[i], 1e-6f), k);
+    raw[kAttrRotation + i] = rotation[i];
+  }
+  raw[kAttrOpacity] = InverseOpacity(paint.opacity, k);
+}
+
+uint64_t SeedOfLatent(const std::vector<float>& z) {
+  uint64_t h = 0xC0FFEEull;
+  for (float v : z) {
+    uint32_t bits;
+    std::memcpy(&bits, &v, sizeof(bits));
+    h = (h ^ bits) * 0x100000001B3ull;
+  }
+  return h;
+}
+
+absl::Status ValidateSpec(const IdentitySpec& spec, const HeadModel& head) {
+  if (static_cast<int>(spec.beta.size()) > head.n_shape) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("beta: %d values, the model has at most %d", spec.beta.size(), head.n_shape));
+  }
+  for (size_t i = 0; i < spec.beta.size(); ++i) {
+    if (!std::isfinite(spec.beta[i]) || std::abs(spec.beta[i]) > kMaxCoefficient) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("beta[%d]: must be finite with |value| ≤ %g", i, kMaxCoefficient));
+    }
+  }
+  for (size_t i = 0; i < spec.z.size(); ++i) {
+    if (!std::isfinite(spec.z[i])) return absl::InvalidArgumentError(absl::StrFormat("z[%d]: not finite", i));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+ProceduralGenerator::ProceduralGenerator(std::shared_ptr<const AvatarRig> rig) : rig_(std::move(rig)) {
+  const HeadModel& head = *rig_->head;
+  const UvBindings& b = *rig_->map_bindings;
+  anchors_ = ComputeFaceAnchors(head);
+  regions_ = ClassifyTexels(head, b);
+  template_surface_ = ComputeTexelSurface(head, b, head.v_template);
+  const std::vector<float> vertex_occlusion = VertexOcclusion(head);
+  occlusion_.resize(b.size());
+  for (int g = 0; g < b.size(); ++g) {
+    float o = 0;
+    for (int k = 0; k < 3; ++k) o += b.bary[g][k] * vertex_occlusion[b.vertices[g][k]];
+    occlusion_[g] = o;
+  }
+  for (int g = 0; g < b.size(); ++g) {
+    if (!rig_->masks.face[b.texel[g]]) continue;
+    mask_gaussians_.push_back(g);
+    std::array<CreasePattern, kMaxCreases> patterns;
+    crease_counts_.push_back(CreasesAt(anchors_, template_surface_.position[g], template_surface_.normal[g],
+                                       regions_.part[g] == TexelPart::kLips, patterns));
+    creases_.push_back(patterns);
+  }
+}
+
+absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const IdentitySpec& spec,
+                                                                        ThreadPool* pool) const {
+  const HeadModel& head = *rig_->head;
+  RETURN_IF_ERROR(ValidateSpec(spec, head));
+  const IdentityTraits traits = DrawIdentityTraits(spec.z.empty() ? spec.seed : SeedOfLatent(spec.z));
+  GeneratedIdentity out;
+  out.beta = spec.beta;
+  out.beta.resize(head.n_shape, 0.0f);
+  out.w_s = traits.ToLatent();
+  const UvBindings& b = *rig_->map_bindings;
+  const TexelSurface surface = ComputeTexelSurface(head, b, ShapedVertices(head, out.beta));
+  const AppearancePainter painter(anchors_, traits);
+  // Static (identity) creases: the expression lines an older face keeps at rest.
+  std::vector<float> rest_crease(b.size(), 0.0f);
+  for (size_t m = 0; m < mask_gaussians_.size(); ++m) {
+    for (int c = 0; c < crease_counts_[m]; ++c) {
+      rest_crease[mask_gaussians_[m]] += creases_[m][c].profile * creases_[m][c].weight;
+    }
+  }
+  out.maps = AttributeMaps(b.resolution);
+  ForChunks(pool, b.size(), 1024, [&](int begin, int end) {
+    for (int g = begin; g < end; ++g) {
+      TexelSample texel;
+      texel.part = regions_.part[g];
+      texel.lips_share = regions_.lips_share[g];
+      texel.template_position = template_surface_.position[g];
+      texel.normal = surface.normal[g];
+      texel.tangent = surface.tangent[g];
+      texel.occlusion = occlusion_[g];
+      PaintedGaussian paint = painter.Paint(texel);
+      paint.albedo *= 1.0f + 0.12f * traits.age * traits.age * rest_crease[g];
+      WriteRaw(paint, texel, surface.spacing[g], activation_, out.maps.texel(b.texel[g]));
+    }
+  });
+  return out;
+}
+
+std::unique_ptr<ExpressionBranch> ProceduralGenerator::NewExpressionBranch(
+    std::shared_ptr<const GeneratedIdentity> identity) const {
+  return std::make_unique<ExpressionCreases>(*this, std::move(identity));
+}
+
+}  // namespace gaia

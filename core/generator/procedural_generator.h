@@ -1,0 +1,67 @@
+// File: procedural_generator.h
+//
+// ProceduralGenerator: the embedded default two-branch generator (same interface as a neural
+// one, generator.h), painting attribute maps by code for any head model with the usual region
+// masks (the procedural head, or FLAME with SMIRK's masks).
+//
+// Identity branch (seed or z, β): traits drawn from the seed (identity_traits.h) → skin tone,
+// redness, pores, freckles, beard shadow, hair colour/style/hairline/volume, eyebrows, iris
+// colour, lips, age; painted per texel on the β-shaped neutral head (appearance_painter.h) with
+// baked soft key/fill lighting, cavity occlusion and a view-facing SH band-1 term; Gaussians
+// sized to the texel spacing, flattened along the normal, hair and brows elongated along their
+// flow, hair lifted off the scalp by position offsets. The latent w_s is the trait vector.
+//
+// Expression branch (w_s, ψ, jaw, eyelids, and the frame's posed head): the skin's local stretch
+// under the current expression (per-face UV Jacobians of the posed mesh against the neutral one)
+// drives crease shading (crease_patterns.h: forehead lines, glabella, crow's feet, nasolabial
+// folds, lip lines) and a general darkening of compressed / lightening of stretched skin; in the
+// mouth region stretched texels grow their Gaussians (scale offsets) so opening lips stay
+// closed surfaces, and the mouth cavity and teeth brighten as the jaw opens.
+// `camera` and `truncation` of the spec have no procedural meaning and are ignored.
+#pragma once
+
+#include <memory>
+
+#include "core/avatar/avatar_rig.h"
+#include "core/generator/generator.h"
+#include "core/generator/procedural/crease_patterns.h"
+#include "core/generator/procedural/face_anchors.h"
+#include "core/generator/procedural/texel_regions.h"
+#include "core/generator/procedural/texel_surface.h"
+
+namespace gaia {
+
+class ProceduralGenerator : public Generator {
+ public:
+  explicit ProceduralGenerator(std::shared_ptr<const AvatarRig> rig);
+
+  std::string_view kind() const override { return "procedural"; }
+  int resolution() const override { return rig_->map_resolution(); }
+  const ActivationConstants& activation() const override { return activation_; }
+  absl::StatusOr<GeneratedIdentity> GenerateIdentity(const IdentitySpec& spec,
+                                                     ThreadPool* pool) const override;
+  std::unique_ptr<ExpressionBranch> NewExpressionBranch(
+      std::shared_ptr<const GeneratedIdentity> identity) const override;
+
+  // Identity-independent data the expression branch reads (indices: map bindings).
+  const AvatarRig& rig() const { return *rig_; }
+  const FaceAnchors& anchors() const { return anchors_; }
+  const TexelRegions& regions() const { return regions_; }
+  const std::vector<Vec3f>& template_positions() const { return template_surface_.position; }
+  const std::vector<int>& mask_gaussians() const { return mask_gaussians_; }
+  const std::vector<std::array<CreasePattern, kMaxCreases>>& creases() const { return creases_; }
+  const std::vector<int>& crease_counts() const { return crease_counts_; }
+
+ private:
+  std::shared_ptr<const AvatarRig> rig_;
+  ActivationConstants activation_;
+  FaceAnchors anchors_;
+  TexelRegions regions_;
+  TexelSurface template_surface_;
+  std::vector<float> occlusion_;           // [G of the map bindings]
+  std::vector<int> mask_gaussians_;        // map-binding indices of M's texels
+  std::vector<std::array<CreasePattern, kMaxCreases>> creases_;  // [mask_gaussians_]
+  std::vector<int> crease_counts_;                                // [mask_gaussians_]
+};
+
+}  // namespace gaia

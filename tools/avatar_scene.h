@@ -1,0 +1,49 @@
+// File: avatar_scene.h
+//
+// AvatarScene: the offline tools' avatar pipeline in one object — head model, rig at UV
+// resolution T, procedural generator, a thread pool, a renderer — plus the default framing
+// (an orbit camera around the head, from its face anchors).
+//
+//   ASSIGN_OR_RETURN(auto scene, AvatarScene::Create("procedural", 256));
+//   ASSIGN_OR_RETURN(auto identity, scene->NewIdentity({.seed = 7}));
+//   Avatar avatar = scene->Animate(identity);
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "core/avatar/avatar.h"
+#include "core/generator/procedural_generator.h"
+#include "core/render/camera.h"
+#include "core/render/renderer.h"
+#include "core/util/parallel.h"
+#include "tools/image_io.h"
+
+namespace gaia {
+
+class AvatarScene {
+ public:
+  static absl::StatusOr<std::unique_ptr<AvatarScene>> Create(const std::string& head_model,
+                                                             int uv_resolution);
+
+  absl::StatusOr<std::shared_ptr<const Identity>> NewIdentity(const IdentitySpec& spec);
+  std::unique_ptr<Avatar> NewAvatar(std::shared_ptr<const Identity> identity, SkinningOptions options = {});
+
+  // Orbit around the head's centre at the default distance (radius_scale × the framing radius).
+  OrbitParams DefaultOrbit(double yaw, double pitch, double radius_scale = 1.0) const;
+  RgbImage Render(const GaussianCloud& cloud, const Camera& camera, const Vec3f& background);
+
+  const AvatarRig& rig() const { return *rig_; }
+  const ProceduralGenerator& generator() const { return *generator_; }
+
+ private:
+  AvatarScene() = default;
+  std::shared_ptr<const AvatarRig> rig_;
+  std::unique_ptr<ProceduralGenerator> generator_;
+  std::unique_ptr<ThreadPool> pool_;
+  std::unique_ptr<Renderer> renderer_;
+  RenderOutput output_;
+};
+
+}  // namespace gaia
