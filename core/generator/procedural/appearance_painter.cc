@@ -98,9 +98,10 @@ PaintedGaussian AppearancePainter::PaintSurface(const TexelSample& texel, const 
   for (int eye = 0; eye < 2; ++eye) {
     const Vec3f d = p - anchors_.eye[eye];
     const float gap = (d.norm() - anchors_.eyeball_radius) / u;
-    if (gap > 0.04f || std::abs(d.x()) > 0.26f * u || d.z() < 0) continue;
-    const float margin = 1.0f - SmoothStep(0.008f, 0.035f, gap);
-    albedo *= 1.0f - (d.y() > -0.1f * u ? 0.8f : 0.35f) * margin;
+    if (gap > 0.06f || std::abs(d.x()) > 0.26f * u || d.z() < 0) continue;
+    const bool upper = d.y() > -0.1f * u;
+    const float margin = 1.0f - SmoothStep(upper ? 0.012f : 0.006f, upper ? 0.05f : 0.03f, gap);
+    albedo *= 1.0f - (upper ? 0.85f : 0.35f) * margin;
   }
   if (texel.part == TexelPart::kNeck) {
     const float under_jaw = SmoothStep(-3.3f, -2.3f, q.y()) * SmoothStep(-0.5f, 0.3f, texel.normal.z() + 0.3f);
@@ -214,14 +215,14 @@ PaintedGaussian AppearancePainter::PaintTeeth(const TexelSample& texel, const Ve
   const float phi = std::atan2(p.x() - arch.x(), p.z() - arch.z());
   const float tooth = phi / 0.2f + 0.5f;
   const float gap = 1.0f - SmoothStep(0.03f, 0.1f, std::abs(tooth - std::round(tooth)));
-  Vec3f colour = Vec3f(0.93f, 0.9f, 0.82f) * (1.0f - 0.35f * SmoothStep(0.5f, 1.3f, std::abs(phi)));
+  Vec3f colour = Vec3f(0.84f, 0.8f, 0.7f) * (1.0f - 0.45f * SmoothStep(0.3f, 1.2f, std::abs(phi)));
   colour *= 1.0f - 0.45f * gap;
   const Vec3f mouth = anchors_.ToHead(anchors_.mouth);
   const float gum = SmoothStep(0.1f, 0.14f, std::abs(q.y() - mouth.y()));
   out.albedo = Lerp(colour, Vec3f(0.72f, 0.38f, 0.4f), gum);
   out.scale_factor = Vec3f(1.3f, 1.3f, 0.3f);
-  out.sheen = 0.25f;
-  out.shading = 0.7f;
+  out.sheen = 0.2f;
+  out.shading = 0.9f;
   return out;
 }
 

@@ -38,8 +38,8 @@ int CreasesAt(const FaceAnchors& a, const Vec3f& p, const Vec3f& normal, bool on
   const float r = std::sqrt(dx * dx + dy * dy);
   if (dx > -0.02f) {
     const float angle = std::atan2(dy, dx);
-    add(Vec3f::UnitY(), Profile(angle / 0.33f, 0.16f),
-        Window(r, 0.04f, 0.3f, 0.07f) * (1.0f - SmoothStep(0.7f, 1.0f, std::abs(angle))));
+    add(Vec3f::UnitY(), 0.6f * Profile(angle / 0.33f, 0.16f),
+        Window(r, 0.04f, 0.26f, 0.07f) * (1.0f - SmoothStep(0.7f, 1.0f, std::abs(angle))));
   }
   // Nasolabial folds: from the nose wing to below the mouth corner, signed distance s > 0 on the
   // cheek side.

@@ -87,7 +87,7 @@ void ExpressionCreases::Generate(const ExpressionInput& input, AttributeMaps& de
       if (t.cavity) shade += 0.18f * jaw_open;
       for (int c = 0; c < 3; ++c) d[kAttrColor + c] = shade * t.colour[c] / t.colour_slope[c];
       if (t.mouth && area_ratio > 1.0f) {
-        const float grow = 0.5f * std::log(std::min(area_ratio, 4.0f));  // per tangent axis
+        const float grow = 0.35f * std::log(std::min(area_ratio, 2.5f));  // per tangent axis
         for (int c = 0; c < 2; ++c) d[kAttrScale + c] = grow / t.scale_slope[c];
       }
     }

@@ -1,7 +1,6 @@
 #include "core/generator/procedural/identity_traits.h"
 
 #include <array>
-#include <cmath>
 
 #include "core/util/rng.h"
 
@@ -24,7 +23,7 @@ IdentityTraits DrawIdentityTraits(uint64_t seed) {
   IdentityTraits t;
   t.noise_seed = rng.NextU64();
   // Skin: a melanin axis from light to deep brown, with a warm/olive/rosy undertone.
-  const float melanin = static_cast<float>(std::pow(rng.Uniform(), 1.3));
+  const float melanin = static_cast<float>(rng.Uniform());
   const Vec3f light(0.97f, 0.80f, 0.70f), medium(0.78f, 0.56f, 0.42f), deep(0.40f, 0.25f, 0.17f);
   Vec3f skin = melanin < 0.5f ? Lerp(light, medium, melanin * 2) : Lerp(medium, deep, melanin * 2 - 1);
   const std::array<Vec3f, 3> undertones = {Vec3f(1.02f, 0.99f, 0.96f), Vec3f(0.99f, 1.01f, 0.96f),
