@@ -55,14 +55,7 @@ GaussianCloud ReferenceFrame(const TestPipeline& p, const Avatar& avatar, const 
   params.shape = p.identity->generated->beta;
   const PosedHead posed = PoseHeadReference(*p.rig->head, params);
   // δA as the branch produced it for this frame (the branch itself is tested separately).
-  auto branch = p.generator->NewExpressionBranch(p.identity->generated);
-  AttributeMaps delta(p.rig->map_resolution());
-  ExpressionInput input;
-  input.expr = params.expr;
-  input.jaw_pose = params.jaw_pose;
-  input.eyelids = params.eyelids;
-  input.posed = &avatar.posed();
-  branch->Generate(input, delta);
+  const AttributeMaps delta = RunExpressionBranch(p, params, avatar.posed());
   const AttributeMaps maps = ComposeMapsReference(p.identity->generated->maps, delta, p.rig->masks);
   const GaussianCloud templ = LiftReference(maps, *p.rig->bindings, posed.v_posed, p.generator->activation());
   return SkinReference(templ, *p.rig->head, *p.rig->bindings, posed, params, options);
@@ -249,14 +242,7 @@ TEST_P(AvatarTest, OutsideTheFaceMaskAttributesAreBitIdenticalAcrossExpressions)
     EXPECT_GT(changed_inside, 0) << "the expression branch did nothing";
   }
   // Composed maps: identical to Ā outside M, and position/scale identical outside the mouth.
-  auto branch = p.generator->NewExpressionBranch(p.identity->generated);
-  AttributeMaps delta(p.rig->map_resolution());
-  ExpressionInput input;
-  input.expr = b.expr;
-  input.jaw_pose = b.jaw_pose;
-  input.eyelids = b.eyelids;
-  input.posed = &avatar->posed();
-  branch->Generate(input, delta);
+  const AttributeMaps delta = RunExpressionBranch(p, b, avatar->posed());
   const AttributeMaps composed = ComposeMapsReference(p.identity->generated->maps, delta, p.rig->masks);
   const AttributeMaps& mean = p.identity->generated->maps;
   int moved = 0;

@@ -2,6 +2,7 @@
 // pool, identity) and random frames.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 
 #include "core/avatar/avatar.h"
@@ -40,6 +41,22 @@ inline TestPipeline MakePipeline(std::shared_ptr<const HeadModel> head, int t, u
   EXPECT_TRUE(identity.ok()) << identity.status();
   p.identity = *identity;
   return p;
+}
+
+// δA of a fresh expression branch of p's identity for `frame` posed as `posed`; `fill` prefills
+// the maps (NaN shows what the branch did not write).
+inline AttributeMaps RunExpressionBranch(const TestPipeline& p, const FlameParams& frame, const PosedHead& posed,
+                                         float fill = 0.0f) {
+  auto branch = p.generator->NewExpressionBranch(p.identity->generated);
+  AttributeMaps delta(p.rig->map_resolution());
+  std::fill(delta.values.begin(), delta.values.end(), fill);
+  ExpressionInput input;
+  input.expr = frame.expr;
+  input.jaw_pose = frame.jaw_pose;
+  input.eyelids = frame.eyelids;
+  input.posed = &posed;
+  branch->Generate(input, delta);
+  return delta;
 }
 
 // A frame with every pose part nonzero (random within plausible ranges).

@@ -84,16 +84,7 @@ AttributeMaps BranchOutput(const TestPipeline& p, const FlameParams& frame) {
   LbsEngine lbs(*p.rig->head);
   PosedHead posed;
   lbs.Pose(params, posed);
-  auto branch = p.generator->NewExpressionBranch(p.identity->generated);
-  AttributeMaps delta(p.rig->map_resolution());
-  std::fill(delta.values.begin(), delta.values.end(), std::numeric_limits<float>::quiet_NaN());
-  ExpressionInput input;
-  input.expr = params.expr;
-  input.jaw_pose = params.jaw_pose;
-  input.eyelids = params.eyelids;
-  input.posed = &posed;
-  branch->Generate(input, delta);
-  return delta;
+  return RunExpressionBranch(p, params, posed, std::numeric_limits<float>::quiet_NaN());
 }
 
 TEST(ProceduralExpressionBranch, WritesEveryTexelOfTheMaskAndNothingElse) {
