@@ -25,6 +25,10 @@ find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 # Debian's OpenImageIO CMake config points at missing files; pkg-config is reliable.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(Protobuf REQUIRED)
+# gRPC's config import-checks the protoc plugins of protobuf-compiler-grpc (installed beside it).
+find_package(gRPC CONFIG REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Warnings apply to our targets only (not to third-party headers, included as SYSTEM).
 add_library(gaia_warnings INTERFACE)
@@ -34,6 +38,9 @@ target_compile_options(gaia_arch INTERFACE ${GAIA_ARCH_FLAGS})
 
 add_subdirectory(core)
 add_subdirectory(tools)
+add_subdirectory(proto)
+add_subdirectory(server)
+add_subdirectory(client)
 
 if(GAIA_BUILD_TESTS)
   enable_testing()

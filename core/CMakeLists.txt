@@ -5,5 +5,5 @@ target_include_directories(gaia_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gaia_core
   PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
          nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::LIBZIP gaia_warnings gaia_arch)
+  PRIVATE PkgConfig::LIBZIP PkgConfig::OIIO ZLIB::ZLIB gaia_warnings gaia_arch)
 target_compile_options(gaia_core PUBLIC ${GAIA_ARCH_FLAGS})

@@ -7,11 +7,13 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build pkg-config git ca-certificates
   # core libraries
-  libeigen3-dev libabsl-dev libzip-dev nlohmann-json3-dev libopenimageio-dev
+  libeigen3-dev libabsl-dev libzip-dev zlib1g-dev nlohmann-json3-dev libopenimageio-dev
+  # gRPC service (protobuf-compiler-grpc must sit beside libgrpc++-dev for its CMake config)
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libssl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # Python side of tests and tools (/usr/bin/python3; torch for the golden references)
-  python3 python3-numpy python3-torch
+  python3 python3-numpy python3-torch python3-grpcio
 )
 
 SUDO=""

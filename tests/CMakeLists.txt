@@ -12,3 +12,8 @@ target_compile_definitions(gaia_tests PRIVATE
 add_dependencies(gaia_tests gaia-tool)
 include(GoogleTest)
 gtest_discover_tests(gaia_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Integration tests talk to the real gaia-server over loopback.
+target_link_libraries(gaia_tests PRIVATE gaia_proto gRPC::grpc++)
+target_compile_definitions(gaia_tests PRIVATE GAIA_SERVER_BINARY="$<TARGET_FILE:gaia-server>")
+add_dependencies(gaia_tests gaia-server)
+if(TARGET gaia_client_lib) target_link_libraries(gaia_tests PRIVATE gaia_client_lib) endif()

@@ -26,13 +26,7 @@ std::unique_ptr<Avatar> AvatarScene::NewAvatar(std::shared_ptr<const Identity> i
 }
 
 OrbitParams AvatarScene::DefaultOrbit(double yaw, double pitch, double radius_scale) const {
-  const FaceAnchors& a = generator_->anchors();
-  OrbitParams orbit;
-  orbit.yaw = yaw;
-  orbit.pitch = pitch;
-  orbit.target = (a.origin + Vec3f(0, -0.6f, -0.9f) * a.unit).cast<double>();
-  orbit.radius = 23.0 * a.unit * radius_scale;
-  return orbit;
+  return FramingOrbit(generator_->anchors(), yaw, pitch, radius_scale);
 }
 
 RgbImage AvatarScene::Render(const GaussianCloud& cloud, const Camera& camera, const Vec3f& background) {

@@ -48,6 +48,7 @@ class Avatar {
   const PosedHead& posed() const { return posed_; }
   const AvatarTimings& timings() const { return timings_; }
   const Identity& identity() const { return *identity_; }
+  const AvatarRig& rig() const { return *rig_; }
 
  private:
   void LiftExpressionGaussians();

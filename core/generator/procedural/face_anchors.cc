@@ -65,4 +65,13 @@ FaceAnchors ComputeFaceAnchors(const HeadModel& head) {
   return a;
 }
 
+OrbitParams FramingOrbit(const FaceAnchors& a, double yaw, double pitch, double radius_scale) {
+  OrbitParams orbit;
+  orbit.yaw = yaw;
+  orbit.pitch = pitch;
+  orbit.target = (a.origin + Vec3f(0, -0.6f, -0.9f) * a.unit).cast<double>();
+  orbit.radius = 23.0 * a.unit * radius_scale;
+  return orbit;
+}
+
 }  // namespace gaia

@@ -10,6 +10,7 @@
 #include <array>
 
 #include "core/head/head_model.h"
+#include "core/render/camera.h"
 #include "core/util/math.h"
 
 namespace gaia {
@@ -31,5 +32,10 @@ struct FaceAnchors {
 
 // From the template (v_template) of `head`; missing regions fall back to typical proportions.
 FaceAnchors ComputeFaceAnchors(const HeadModel& head);
+
+// The default framing of a head: an orbit around its centre (below and behind the eyes) at a
+// distance that fits the whole head in the frame at the normalized focal 4.2647, times
+// `radius_scale`.
+OrbitParams FramingOrbit(const FaceAnchors& anchors, double yaw, double pitch, double radius_scale);
 
 }  // namespace gaia

@@ -1,0 +1,87 @@
+#include "server/avatar_runtime.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/head/head_model_source.h"
+#include "core/util/status_macros.h"
+
+namespace gaia {
+
+absl::StatusOr<std::unique_ptr<AvatarRuntime>> AvatarRuntime::Create(const ServerOptions& options) {
+  if (options.generator != "procedural") {
+    return absl::InvalidArgumentError("--generator: '" + options.generator +
+                                      "' is not available in this build (only 'procedural'; neural weights come with "
+                                      "the neural generator)");
+  }
+  if (!options.weights.empty()) {
+    return absl::InvalidArgumentError("--weights: the procedural generator takes no weights");
+  }
+  std::unique_ptr<AvatarRuntime> rt(new AvatarRuntime());
+  rt->options_ = options;
+  ASSIGN_OR_RETURN(auto head, LoadHeadModel(options.head_model));
+  rt->fingerprint_ = ModelFingerprint(*head, options.generator, kProceduralGeneratorVersion, options.uv_resolution);
+  ASSIGN_OR_RETURN(rt->rig_, BuildAvatarRig(head, options.uv_resolution, options.uv_resolution));
+  rt->generator_ = std::make_unique<ProceduralGenerator>(rt->rig_);
+  rt->limits_ = ServerLimits{head->n_shape, head->n_expr, kProceduralZDim, options.max_resolution, {options.generator}};
+  rt->registry_ = std::make_unique<IdentityRegistry>(options.data_dir, rt->fingerprint_);
+  std::vector<std::string> skipped;
+  RETURN_IF_ERROR(rt->registry_->Load(&skipped));
+  for (const std::string& file : skipped) {
+    std::fprintf(stderr, "gaia-server: skipped registry file %s (unreadable, or from another model)\n", file.c_str());
+  }
+  rt->cache_ = std::make_unique<IdentityCache>(options.cache_mb << 20);
+  rt->executor_ = std::make_unique<Executor>(options.threads);
+  return rt;
+}
+
+absl::StatusOr<std::shared_ptr<const Identity>> AvatarRuntime::IdentityFor(const std::string& id) {
+  const std::optional<ServerIdentitySpec> spec = registry_->Find(id);
+  if (!spec) return absl::NotFoundError("identity_id: no identity '" + id + "' (CreateIdentity first)");
+  return cache_->Get(id, [&]() { return CreateIdentity(*rig_, *generator_, spec->spec, executor_->pool()); });
+}
+
+std::unique_ptr<Avatar> AvatarRuntime::NewAvatar(std::shared_ptr<const Identity> identity, bool gaussian_output) {
+  SkinningOptions skinning;
+  skinning.rotate_sh = !gaussian_output;
+  return std::make_unique<Avatar>(rig_, std::move(identity), *generator_, executor_->pool(), skinning);
+}
+
+ImageEncoding AvatarRuntime::Encoding(const std::string& identity_id, const OutputSpec& output) const {
+  ImageEncoding e;
+  e.format = output.format == v1::PNG ? ImageFormat::kPng : ImageFormat::kJpeg;
+  e.jpeg_quality = output.jpeg_quality;
+  e.digital_source_type = kDigitalSourceAlgorithmic;  // procedural; neural: trainedAlgorithmicMedia
+  e.identity_id = identity_id;
+  e.model_fingerprint = fingerprint_;
+  return e;
+}
+
+void AvatarRuntime::FillIdentity(const std::string& id, const ServerIdentitySpec& spec, v1::Identity* out) const {
+  out->set_id(id);
+  SpecToProto(spec, out->mutable_spec());
+  out->set_model_fingerprint(fingerprint_);
+  out->set_gaussians(rig_->size());
+  out->set_cached(cache_->Contains(id));
+}
+
+void AvatarRuntime::FillModelInfo(v1::ModelInfo* out) const {
+  const HeadModel& head = *rig_->head;
+  out->set_head_model(options_.head_model == "procedural" ? "procedural"
+                                                          : std::filesystem::path(options_.head_model).filename().string());
+  out->set_model_fingerprint(fingerprint_);
+  out->set_shape_dim(head.n_shape);
+  out->set_expr_dim(head.n_expr);
+  out->set_num_joints(kNumJoints);
+  out->set_has_eyelids(head.has_eyelids());
+  out->add_generators(options_.generator);
+  out->set_z_dim(kProceduralZDim);
+  out->set_uv_resolution(options_.uv_resolution);
+  out->set_gaussians(rig_->size());
+  out->set_max_resolution(options_.max_resolution);
+  out->set_max_streams(options_.max_streams);
+  out->set_max_message_bytes(options_.max_message_bytes);
+  for (v1::OutputFormat f : {v1::JPEG, v1::PNG, v1::GAUSSIANS_F32, v1::GAUSSIANS_F16}) out->add_output_formats(f);
+}
+
+}  // namespace gaia

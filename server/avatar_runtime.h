@@ -1,0 +1,62 @@
+// File: avatar_runtime.h
+//
+// AvatarRuntime: what every RPC shares — the head model and its rig, the generator, the model
+// fingerprint, the identity registry and cache, the executor — and the core-facing operations
+// the handlers need (identity lookup with transparent regeneration, avatars, image provenance).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "core/avatar/avatar.h"
+#include "core/encode/image_encoder.h"
+#include "core/generator/procedural_generator.h"
+#include "gaia/v1/avatar.pb.h"
+#include "server/executor.h"
+#include "server/identity_cache.h"
+#include "server/identity_registry.h"
+#include "server/proto_convert.h"
+#include "server/server_options.h"
+
+namespace gaia {
+
+inline constexpr int kProceduralGeneratorVersion = 1;
+inline constexpr int kProceduralZDim = 512;
+
+class AvatarRuntime {
+ public:
+  static absl::StatusOr<std::unique_ptr<AvatarRuntime>> Create(const ServerOptions& options);
+
+  const ServerOptions& options() const { return options_; }
+  const ServerLimits& limits() const { return limits_; }
+  const std::string& fingerprint() const { return fingerprint_; }
+  const AvatarRig& rig() const { return *rig_; }
+  const FaceAnchors& anchors() const { return generator_->anchors(); }
+  IdentityRegistry& registry() { return *registry_; }
+  IdentityCache& cache() { return *cache_; }
+  Executor& executor() { return *executor_; }
+
+  // Executor thread only. NOT_FOUND for an unregistered id; a cache miss regenerates.
+  absl::StatusOr<std::shared_ptr<const Identity>> IdentityFor(const std::string& id);
+  // Gaussian outputs keep SH in world axes (so the identity-constant part stays constant).
+  std::unique_ptr<Avatar> NewAvatar(std::shared_ptr<const Identity> identity, bool gaussian_output);
+  ImageEncoding Encoding(const std::string& identity_id, const OutputSpec& output) const;
+
+  void FillIdentity(const std::string& id, const ServerIdentitySpec& spec, v1::Identity* out) const;
+  void FillModelInfo(v1::ModelInfo* out) const;
+
+ private:
+  AvatarRuntime() = default;
+
+  ServerOptions options_;
+  ServerLimits limits_;
+  std::string fingerprint_;
+  std::shared_ptr<const AvatarRig> rig_;
+  std::unique_ptr<ProceduralGenerator> generator_;
+  std::unique_ptr<IdentityRegistry> registry_;
+  std::unique_ptr<IdentityCache> cache_;
+  std::unique_ptr<Executor> executor_;
+};
+
+}  // namespace gaia

@@ -1,0 +1,51 @@
+// File: proto_convert.h
+//
+// The edge of the server: gaia.v1 messages → core types, validating every field once.
+// Errors are INVALID_ARGUMENT naming the field (as the client spelled it, e.g.
+// "frame.jaw_pose: 2 values, expected 0 or 3") and the limit.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/generator/procedural/face_anchors.h"
+#include "core/head/flame_params.h"
+#include "core/render/camera.h"
+#include "gaia/v1/avatar.pb.h"
+#include "server/identity_id.h"
+
+namespace gaia {
+
+struct ServerLimits {
+  int shape_dim = 0, expr_dim = 0, z_dim = 0;
+  int max_resolution = 2048;
+  std::vector<std::string> generators;
+};
+
+struct OutputSpec {
+  v1::OutputFormat format = v1::JPEG;
+  int width = 512, height = 512;
+  int jpeg_quality = 90;
+  Vec3f background = Vec3f::Ones();
+  bool gaussians() const { return format == v1::GAUSSIANS_F32 || format == v1::GAUSSIANS_F16; }
+};
+
+absl::StatusOr<ServerIdentitySpec> SpecFromProto(const v1::IdentitySpec& proto, const ServerLimits& limits);
+void SpecToProto(const ServerIdentitySpec& spec, v1::IdentitySpec* proto);
+
+// `expr_dim`: the stream's declared expression length (≤ the model's).
+absl::StatusOr<FlameParams> ParamsFromFrame(const v1::FlameFrame& frame, int expr_dim, const std::string& field);
+
+absl::StatusOr<OutputSpec> OutputFromProto(const v1::OutputConfig& proto, const ServerLimits& limits,
+                                           const std::string& field);
+void OutputToProto(const OutputSpec& spec, v1::OutputConfig* proto);
+
+// An unset camera is the default framing orbit.
+absl::StatusOr<Camera> CameraFromProto(const v1::Camera& proto, int width, int height, const FaceAnchors& anchors,
+                                       const std::string& field);
+
+// "latest" unless LOSSLESS.
+bool IsLossless(v1::DeliveryPolicy policy);
+
+}  // namespace gaia

@@ -1,0 +1,147 @@
+// gaia-server: the avatar streaming service (gaia.v1.AvatarService over gRPC).
+//
+//   gaia-server [--port 50051] [--threads N] [--cache-mb MB] [--head-model procedural|FILE.npz]
+//               [--generator procedural] [--weights FILE] [--max-streams N] [--max-resolution R]
+//               [--data-dir DIR] [--uv-resolution T] [--host ADDR]
+//
+// Prints "gaia-server listening on HOST:PORT" once serving (--port 0 picks a free port).
+// SIGTERM/SIGINT: health NOT_SERVING, refuse new work, let open streams finish with an in-band
+// status, shut down, exit 0.
+#include <csignal>
+#include <cstdlib>
+#include <cstdio>
+#include <string>
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_format.h"
+#include "server/avatar_service.h"
+
+ABSL_FLAG(std::string, host, "0.0.0.0", "address to listen on");
+ABSL_FLAG(int, port, 50051, "port to listen on (0 = any free port)");
+ABSL_FLAG(int, threads, 0, "render threads (0 = all hardware threads)");
+ABSL_FLAG(int64_t, cache_mb, 1024, "identity cache budget in MiB");
+ABSL_FLAG(std::string, head_model, "procedural", "'procedural' or a converted FLAME .npz");
+ABSL_FLAG(std::string, generator, "procedural", "identity generator");
+ABSL_FLAG(std::string, weights, "", "generator weights (neural generators)");
+ABSL_FLAG(int, max_streams, 16, "open Animate streams at most");
+ABSL_FLAG(int, max_resolution, 2048, "largest image side");
+ABSL_FLAG(std::string, data_dir, "", "directory of the identity registry (empty = in memory)");
+ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (Gaussians per identity ≈ 0.93·T²)");
+
+namespace gaia {
+namespace {
+
+absl::StatusOr<ServerOptions> OptionsFromFlags() {
+  ServerOptions o;
+  o.host = absl::GetFlag(FLAGS_host);
+  o.port = absl::GetFlag(FLAGS_port);
+  o.threads = absl::GetFlag(FLAGS_threads);
+  const int64_t cache_mb = absl::GetFlag(FLAGS_cache_mb);
+  o.head_model = absl::GetFlag(FLAGS_head_model);
+  o.generator = absl::GetFlag(FLAGS_generator);
+  o.weights = absl::GetFlag(FLAGS_weights);
+  o.max_streams = absl::GetFlag(FLAGS_max_streams);
+  o.max_resolution = absl::GetFlag(FLAGS_max_resolution);
+  o.data_dir = absl::GetFlag(FLAGS_data_dir);
+  o.uv_resolution = absl::GetFlag(FLAGS_uv_resolution);
+  auto bad = [](const std::string& m) { return absl::InvalidArgumentError(m); };
+  if (o.port < 0 || o.port > 65535) return bad(absl::StrFormat("--port: %d, must be in [0, 65535]", o.port));
+  if (o.threads < 0 || o.threads > 256) return bad(absl::StrFormat("--threads: %d, must be in [0, 256]", o.threads));
+  if (cache_mb < 0 || cache_mb > (1 << 20)) return bad(absl::StrFormat("--cache-mb: %d, must be in [0, 1048576]", cache_mb));
+  o.cache_mb = static_cast<size_t>(cache_mb);
+  if (o.max_streams < 1 || o.max_streams > 10000) {
+    return bad(absl::StrFormat("--max-streams: %d, must be in [1, 10000]", o.max_streams));
+  }
+  if (o.max_resolution < 16 || o.max_resolution > 8192) {
+    return bad(absl::StrFormat("--max-resolution: %d, must be in [16, 8192]", o.max_resolution));
+  }
+  if (o.uv_resolution < 16 || o.uv_resolution > 1024) {
+    return bad(absl::StrFormat("--uv-resolution: %d, must be in [16, 1024]", o.uv_resolution));
+  }
+  return o;
+}
+
+int Serve(const ServerOptions& options) {
+  // Signals go to the waiting thread below, not to gRPC's threads (blocked before they start).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto runtime = AvatarRuntime::Create(options);
+  if (!runtime.ok()) {
+    std::fprintf(stderr, "gaia-server: %s\n", std::string(runtime.status().message()).c_str());
+    return 2;
+  }
+  AvatarServiceImpl service(**runtime);
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(absl::StrFormat("%s:%d", options.host, options.port), grpc::InsecureServerCredentials(),
+                           &port);
+  builder.RegisterService(&service);
+  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+  builder.SetMaxSendMessageSize(options.max_message_bytes);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (!server || port == 0) {
+    std::fprintf(stderr, "gaia-server: cannot listen on %s:%d\n", options.host.c_str(), options.port);
+    return 2;
+  }
+  server->GetHealthCheckService()->SetServingStatus("gaia.v1.AvatarService", true);
+  std::printf("gaia-server listening on %s:%d (%d Gaussians per identity, %zu identities registered)\n",
+              options.host.c_str(), port, (*runtime)->rig().size(), (*runtime)->registry().size());
+  std::fflush(stdout);
+
+  int signal = 0;
+  sigwait(&signals, &signal);
+  std::fprintf(stderr, "gaia-server: %s, draining\n", signal == SIGTERM ? "SIGTERM" : "SIGINT");
+  server->GetHealthCheckService()->SetServingStatus("gaia.v1.AvatarService", false);
+  server->GetHealthCheckService()->SetServingStatus("", false);
+  const int told = service.BeginDrain();
+  const auto deadline = std::chrono::system_clock::now() +
+                        std::chrono::milliseconds(static_cast<int>(options.drain_seconds * 1000));
+  while (service.active_streams() > 0 && std::chrono::system_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // Our streams are done (or out of time); gRPC otherwise holds Shutdown until the deadline for
+  // calls it still tracks after they finished.
+  server->Shutdown(service.active_streams() == 0 ? std::chrono::system_clock::now() : deadline);
+  std::fprintf(stderr, "gaia-server: drained %d stream(s), exiting\n", told);
+  return 0;
+}
+
+}  // namespace
+}  // namespace gaia
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage("gaia-server [--port 50051] [--threads N] [--cache-mb MB] [--head-model procedural|FILE.npz] ...");
+  // Dashes in flag names, as documented (--cache-mb); Abseil spells them with underscores.
+  std::vector<std::string> args(argv, argv + argc);
+  for (std::string& a : args) {
+    if (a.rfind("--", 0) != 0) continue;
+    const size_t end = std::min(a.find('='), a.size());
+    std::replace(a.begin() + 2, a.begin() + static_cast<std::ptrdiff_t>(end), '-', '_');
+  }
+  std::vector<char*> pointers;
+  for (std::string& a : args) pointers.push_back(a.data());
+  absl::ParseCommandLine(static_cast<int>(pointers.size()), pointers.data());
+  auto options = gaia::OptionsFromFlags();
+  if (!options.ok()) {
+    std::fprintf(stderr, "gaia-server: %s\n", std::string(options.status().message()).c_str());
+    return 2;
+  }
+  const int rc = gaia::Serve(*options);
+  // Everything is persisted and every RPC finished; skip gRPC's library teardown at exit (it
+  // waits ~1.5 s for its timer threads).
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::_Exit(rc);
+}

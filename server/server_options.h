@@ -1,0 +1,25 @@
+// File: server_options.h — gaia-server's settings (its flags, server_main.cc).
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+namespace gaia {
+
+struct ServerOptions {
+  std::string host = "0.0.0.0";
+  int port = 50051;                  // 0 = an ephemeral port (printed)
+  int threads = 0;                   // render threads; 0 = all hardware threads
+  size_t cache_mb = 1024;            // identity cache budget
+  std::string head_model = "procedural";
+  std::string generator = "procedural";
+  std::string weights;               // neural generators (not available yet)
+  int max_streams = 16;
+  int max_resolution = 2048;
+  std::string data_dir;              // identity registry; empty = in memory
+  int uv_resolution = 256;
+  int max_message_bytes = 4 << 20;   // no response message is larger
+  double drain_seconds = 5.0;        // SIGTERM: time streams get to finish
+};
+
+}  // namespace gaia

@@ -1,0 +1,90 @@
+// File: server_process.h — the real gaia-server binary, started on an ephemeral loopback port
+// for integration tests, with a channel to it.
+#pragma once
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "gaia/v1/avatar.grpc.pb.h"
+#include "gtest/gtest.h"
+
+namespace gaia {
+
+class ServerProcess {
+ public:
+  // Starts `gaia-server --host 127.0.0.1 --port 0 <args>` and waits for its "listening" line.
+  static std::unique_ptr<ServerProcess> Start(const std::vector<std::string>& args) {
+    int out[2];
+    if (pipe(out) != 0) return nullptr;
+    const pid_t pid = fork();
+    if (pid == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      std::vector<std::string> argv = {GAIA_SERVER_BINARY, "--host", "127.0.0.1", "--port", "0"};
+      argv.insert(argv.end(), args.begin(), args.end());
+      std::vector<char*> c;
+      for (std::string& a : argv) c.push_back(a.data());
+      c.push_back(nullptr);
+      execv(c[0], c.data());
+      _exit(127);
+    }
+    close(out[1]);
+    auto p = std::unique_ptr<ServerProcess>(new ServerProcess());
+    p->pid_ = pid;
+    p->out_ = fdopen(out[0], "r");
+    char line[512];
+    if (!fgets(line, sizeof(line), p->out_)) {
+      ADD_FAILURE() << "gaia-server exited before listening";
+      return nullptr;
+    }
+    std::smatch m;
+    const std::string text(line);
+    if (!std::regex_search(text, m, std::regex("listening on 127\\.0\\.0\\.1:(\\d+)"))) {
+      ADD_FAILURE() << "unexpected first line: " << text;
+      return nullptr;
+    }
+    p->port_ = std::stoi(m[1]);
+    return p;
+  }
+
+  ~ServerProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (out_) fclose(out_);
+  }
+
+  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
+  std::unique_ptr<v1::AvatarService::Stub> Stub() const {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(64 << 20);
+    return v1::AvatarService::NewStub(
+        grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args));
+  }
+  // Sends `sig` and waits for the exit status (−1 if it did not exit normally).
+  int SignalAndWait(int sig) {
+    kill(pid_, sig);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+ private:
+  ServerProcess() = default;
+  pid_t pid_ = -1;
+  FILE* out_ = nullptr;
+  int port_ = 0;
+};
+
+}  // namespace gaia
