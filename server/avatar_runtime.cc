@@ -62,7 +62,9 @@ void AvatarRuntime::FillIdentity(const std::string& id, const ServerIdentitySpec
   SpecToProto(spec, out->mutable_spec());
   out->set_model_fingerprint(fingerprint_);
   out->set_gaussians(rig_->size());
-  out->set_cached(cache_->Contains(id));
+  const size_t bytes = cache_->BytesOf(id);
+  out->set_cached(bytes > 0);
+  out->set_cached_bytes(static_cast<int64_t>(bytes));
 }
 
 void AvatarRuntime::FillModelInfo(v1::ModelInfo* out) const {

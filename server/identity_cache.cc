@@ -42,6 +42,12 @@ bool IdentityCache::Contains(const std::string& id) const {
   return entries_.count(id) > 0;
 }
 
+size_t IdentityCache::BytesOf(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = entries_.find(id);
+  return it == entries_.end() ? 0 : it->second.bytes;
+}
+
 void IdentityCache::Erase(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
   auto it = entries_.find(id);

@@ -34,6 +34,7 @@ class IdentityCache {
   // The cached identity, or `generate()`'s result (then cached).
   absl::StatusOr<std::shared_ptr<const Identity>> Get(const std::string& id, const Generate& generate);
   bool Contains(const std::string& id) const;
+  size_t BytesOf(const std::string& id) const;  // 0 when not cached
   void Erase(const std::string& id);
   IdentityCacheStats stats() const;
 

@@ -27,9 +27,10 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs `GAIA_TOOL_BINARY args` through the shell and collects its output.
-inline CommandResult RunTool(const std::string& args) {
-  const std::string cmd = std::string(GAIA_TOOL_BINARY) + " " + args + " 2>&1";
+// Runs `binary args` through the shell and collects its output (stderr too unless
+// `with_stderr` is false).
+inline CommandResult RunCommand(const std::string& binary, const std::string& args, bool with_stderr = true) {
+  const std::string cmd = binary + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -37,5 +38,8 @@ inline CommandResult RunTool(const std::string& args) {
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+// Runs `GAIA_TOOL_BINARY args`.
+inline CommandResult RunTool(const std::string& args) { return RunCommand(GAIA_TOOL_BINARY, args); }
 
 }  // namespace gaia

@@ -1,0 +1,53 @@
+// File: flame_track.h
+//
+// FlameTrack: a sequence of FLAME frames to replay (docs/client.md, "Track formats"), read from
+// a VHAP/GaussianAvatars `.npz`, a `.jsonl` (one JSON object per frame) or a `.csv` (one row per
+// frame), chosen by the file's extension. Every frame's `expr` has the same length (shorter ones
+// are zero-padded when read); the identity shape β, when the track has one, is kept once.
+//
+//   ASSIGN_OR_RETURN(FlameTrack track, ReadFlameTrack("tracked_flame_params.npz"));
+//   RETURN_IF_ERROR(PadTrackExpr(track, model_info.expr_dim()));
+//   double t = TrackTimeCode(track, /*index=*/40, /*fps=*/25);   // 1.6 s unless the track says
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/head/flame_params.h"
+
+namespace gaia::client {
+
+struct FlameTrack {
+  std::vector<FlameParams> frames;  // `shape` empty in each; `expr` of one length
+  std::vector<float> shape;         // β of the tracked identity, empty if the track has none
+  std::vector<double> time_codes;   // seconds, one per frame, or empty (then frame / fps)
+  bool has_eyelids = false;         // whether the track drives the eyelids
+
+  int num_frames() const { return static_cast<int>(frames.size()); }
+  int expr_dim() const { return frames.empty() ? 0 : static_cast<int>(frames[0].expr.size()); }
+};
+
+// Reads `path` by its extension (.npz, .jsonl, .csv; any case). INVALID_ARGUMENT for another
+// extension, an empty track or malformed content (messages start with the path); NOT_FOUND if
+// the file cannot be opened.
+absl::StatusOr<FlameTrack> ReadFlameTrack(const std::string& path);
+
+// Zero-pads every frame's expr to `expr_dim` components (the model's ψ dimension).
+// INVALID_ARGUMENT "expr: the track has 120 components, the model at most 100" if it is longer.
+absl::Status PadTrackExpr(FlameTrack& track, int expr_dim);
+
+// Makes every frame's expr as long as the longest one (zeros appended); used by the readers.
+void EqualizeExprLengths(FlameTrack& track);
+
+// Frame rate of the track's timeline: from its time codes when it has them (frames per second of
+// their mean step), else `fps`, else (fps = 0, unpaced) 25.
+double TrackFrameRate(const FlameTrack& track, double fps);
+
+// Time code of the `index`-th frame sent when the track is replayed in a loop: the track's own
+// time code (shifted by whole track lengths after the first pass) or index / TrackFrameRate.
+double TrackTimeCode(const FlameTrack& track, int64_t index, double fps);
+
+}  // namespace gaia::client
