@@ -18,6 +18,14 @@ grpc::ServerUnaryReactor* Finished(grpc::CallbackServerContext* ctx, const grpc:
 
 const grpc::Status kDraining(grpc::UNAVAILABLE, "the server is shutting down");
 
+// Unary work waiting for the executor at most (streams queue themselves once each).
+constexpr size_t kMaxQueuedJobs = 256;
+
+grpc::Status Busy(size_t queued) {
+  return grpc::Status(grpc::RESOURCE_EXHAUSTED,
+                      absl::StrFormat("server busy: %d jobs queued, the limit is %d", queued, kMaxQueuedJobs));
+}
+
 // A stream refused at admission.
 class RejectedStream : public grpc::ServerBidiReactor<v1::AnimateRequest, v1::AnimateResponse> {
  public:
@@ -64,6 +72,7 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::CreateIdentity(grpc::CallbackServer
                                                             const v1::CreateIdentityRequest* request,
                                                             v1::Identity* response) {
   if (draining_) return Finished(ctx, kDraining);
+  if (const size_t queued = runtime_.executor().queued(); queued >= kMaxQueuedJobs) return Finished(ctx, Busy(queued));
   auto spec = SpecFromProto(request->spec(), runtime_.limits());
   if (!spec.ok()) return Finished(ctx, ToGrpc(spec.status()));
   const std::string id = IdentityId(runtime_.fingerprint(), *spec);
@@ -122,6 +131,7 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::GetModelInfo(grpc::CallbackServerCo
 grpc::ServerUnaryReactor* AvatarServiceImpl::Render(grpc::CallbackServerContext* ctx, const v1::RenderRequest* request,
                                                     v1::RenderResponse* response) {
   if (draining_) return Finished(ctx, kDraining);
+  if (const size_t queued = runtime_.executor().queued(); queued >= kMaxQueuedJobs) return Finished(ctx, Busy(queued));
   if (!runtime_.registry().Find(request->identity_id())) {
     return Finished(ctx, grpc::Status(grpc::NOT_FOUND, "identity_id: no identity '" + request->identity_id() + "'"));
   }
