@@ -1,7 +1,8 @@
 # gaia-server: the gRPC service over core/ (server/*.cc; server_main.cc is the binary).
 find_package(OpenSSL REQUIRED)
 file(GLOB GAIA_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(REMOVE_ITEM GAIA_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/server_main.cc)
+list(REMOVE_ITEM GAIA_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/server_main.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/health_check_main.cc ${CMAKE_CURRENT_SOURCE_DIR}/health_probe.cc)
 add_library(gaia_server_lib STATIC ${GAIA_SERVER_SOURCES})
 target_include_directories(gaia_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gaia_server_lib PUBLIC gaia_core gaia_proto OpenSSL::Crypto PRIVATE gaia_warnings)
@@ -9,3 +10,10 @@ target_link_libraries(gaia_server_lib PUBLIC gaia_core gaia_proto OpenSSL::Crypt
 add_executable(gaia-server server_main.cc)
 target_link_libraries(gaia-server PRIVATE gaia_server_lib gRPC::grpc++_reflection absl::flags absl::flags_parse
                       absl::flags_usage gaia_warnings)
+
+# gaia-healthcheck: a small probe without core/ (Docker HEALTHCHECK, compose, tests).
+add_library(gaia_health_probe STATIC health_probe.cc)
+target_include_directories(gaia_health_probe PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gaia_health_probe PUBLIC gRPC::grpc++ PRIVATE gaia_warnings)
+add_executable(gaia-healthcheck health_check_main.cc)
+target_link_libraries(gaia-healthcheck PRIVATE gaia_health_probe gaia_warnings)

@@ -447,39 +447,15 @@ TEST(ServerIntegration, SigtermDrainsOpenStreamsAndExitsZero) {
 namespace gaia {
 namespace {
 
-// grpc.health.v1.Health/Check through a generic stub (HealthCheckRequest{service} →
-// HealthCheckResponse{status}), with the messages encoded by hand: field 1, length-delimited.
-int HealthStatus(const std::string& address, const std::string& service) {
-  grpc::GenericStub stub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
-  std::string request;
-  request.push_back('\x0a');
-  request.push_back(static_cast<char>(service.size()));
-  request.append(service);
-  grpc::Slice slice(request);
-  grpc::ByteBuffer request_buffer(&slice, 1), response_buffer;
-  grpc::ClientContext ctx;
-  grpc::CompletionQueue cq;
-  auto call = stub.PrepareUnaryCall(&ctx, "/grpc.health.v1.Health/Check", request_buffer, &cq);
-  call->StartCall();
-  grpc::Status status;
-  call->Finish(&response_buffer, &status, reinterpret_cast<void*>(1));
-  void* tag;
-  bool ok;
-  cq.Next(&tag, &ok);
-  if (!status.ok()) return -1;
-  std::vector<grpc::Slice> slices;
-  response_buffer.Dump(&slices);
-  std::string bytes;
-  for (const grpc::Slice& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
-  return bytes.size() == 2 && bytes[0] == 0x08 ? bytes[1] : 0;  // 1 = SERVING
-}
-
-TEST(ServerIntegration, HealthServiceReportsServing) {
+TEST(ServerIntegration, HealthcheckBinaryExitCodes) {
   auto server = ServerProcess::Start(BaseArgs());
   ASSERT_NE(server, nullptr);
-  EXPECT_EQ(HealthStatus(server->address(), ""), 1);
-  EXPECT_EQ(HealthStatus(server->address(), "gaia.v1.AvatarService"), 1);
-  EXPECT_EQ(HealthStatus(server->address(), "no.such.Service"), -1) << "NOT_FOUND for unknown services";
+  const std::string probe = std::string(GAIA_HEALTHCHECK_BINARY) + " --timeout-ms 3000 --addr " + server->address();
+  EXPECT_EQ(RunCommand(probe, "").exit_code, 0);
+  EXPECT_EQ(RunCommand(probe, "--service gaia.v1.AvatarService").exit_code, 0);
+  EXPECT_EQ(RunCommand(probe, "--service no.such.Service").exit_code, 3) << "NOT_FOUND is an RPC failure";
+  EXPECT_EQ(RunCommand(GAIA_HEALTHCHECK_BINARY, "--addr 127.0.0.1:1 --timeout-ms 300").exit_code, 2);
+  EXPECT_EQ(RunCommand(GAIA_HEALTHCHECK_BINARY, "--bogus").exit_code, 1);
 }
 
 }  // namespace

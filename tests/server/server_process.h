@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 
 #include "gaia/v1/avatar.grpc.pb.h"
