@@ -14,6 +14,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # Python side of tests and tools (/usr/bin/python3; torch for the golden references)
   python3 python3-numpy python3-torch python3-grpcio
+  # deployment config lint (tests/deploy)
+  yamllint
 )
 
 SUDO=""

@@ -1,0 +1,29 @@
+# gaia-server image: a build stage that installs with the same script CI proves, builds and runs
+# the tests, and a slim runtime stage with only the runtime libraries, a non-root user and the
+# healthcheck. Build from the repository root:  docker build -f deploy/Dockerfile -t gaia-server .
+FROM debian:bookworm AS build
+WORKDIR /src
+COPY . .
+RUN bash deploy/install-deps.sh \
+ && cmake --preset release \
+ && cmake --build --preset release -j"$(nproc)" \
+ && ctest --preset release \
+ && install -D build/release/server/gaia-server /out/gaia-server \
+ && install -D build/release/server/gaia-healthcheck /out/gaia-healthcheck \
+ && install -D build/release/client/gaia-client /out/gaia-client
+
+FROM debian:bookworm-slim AS runtime
+RUN apt-get update -q \
+ && apt-get install -y -q --no-install-recommends \
+      libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libopenimageio2.4 libzip4 zlib1g libssl3 \
+      ca-certificates \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --home-dir /var/lib/gaia --create-home gaia
+COPY --from=build /out/ /usr/local/bin/
+USER 10001
+VOLUME ["/var/lib/gaia"]
+EXPOSE 50051 9464
+HEALTHCHECK --interval=10s --timeout=3s --start-period=20s \
+  CMD ["/usr/local/bin/gaia-healthcheck", "--addr", "127.0.0.1:50051", "--service", "gaia.v1.AvatarService"]
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["/usr/local/bin/gaia-server", "--port", "50051", "--data-dir", "/var/lib/gaia"]

@@ -1,0 +1,21 @@
+# gaia-server on the embedded default. (Prometheus joins with the metrics endpoint, issue [ops].)
+services:
+  gaia-server:
+    build:
+      context: ..
+      dockerfile: deploy/Dockerfile
+    image: gaia-server:latest
+    ports:
+      - "50051:50051"
+    volumes:
+      - gaia-data:/var/lib/gaia
+    stop_signal: SIGTERM
+    stop_grace_period: 30s
+    healthcheck:
+      test: ["CMD", "/usr/local/bin/gaia-healthcheck", "--addr", "127.0.0.1:50051"]
+      interval: 10s
+      timeout: 3s
+      retries: 3
+      start_period: 20s
+volumes:
+  gaia-data: {}
