@@ -16,6 +16,7 @@ FROM debian:bookworm-slim AS runtime
 RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libopenimageio2.4 libzip4 zlib1g libssl3 \
+      libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0 \
       ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/gaia --create-home gaia
@@ -26,4 +27,4 @@ EXPOSE 50051 9464
 HEALTHCHECK --interval=10s --timeout=3s --start-period=20s \
   CMD ["/usr/local/bin/gaia-healthcheck", "--addr", "127.0.0.1:50051", "--service", "gaia.v1.AvatarService"]
 STOPSIGNAL SIGTERM
-ENTRYPOINT ["/usr/local/bin/gaia-server", "--port", "50051", "--data-dir", "/var/lib/gaia"]
+ENTRYPOINT ["/usr/local/bin/gaia-server", "--port", "50051", "--metrics-port", "9464", "--data-dir", "/var/lib/gaia"]

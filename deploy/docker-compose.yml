@@ -1,4 +1,4 @@
-# gaia-server on the embedded default. (Prometheus joins with the metrics endpoint, issue [ops].)
+# gaia-server on the embedded default plus a Prometheus that scrapes its /metrics.
 services:
   gaia-server:
     build:
@@ -17,5 +17,14 @@ services:
       timeout: 3s
       retries: 3
       start_period: 20s
+  prometheus:
+    image: prom/prometheus:v2.42.0
+    command: ["--config.file=/etc/prometheus/prometheus.yml"]
+    ports:
+      - "9090:9090"
+    volumes:
+      - ./prometheus.yml:/etc/prometheus/prometheus.yml:ro
+    depends_on:
+      - gaia-server
 volumes:
   gaia-data: {}

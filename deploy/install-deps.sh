@@ -9,13 +9,13 @@ PACKAGES=(
   # core libraries
   libeigen3-dev libabsl-dev libzip-dev zlib1g-dev nlohmann-json3-dev libopenimageio-dev
   # gRPC service (protobuf-compiler-grpc must sit beside libgrpc++-dev for its CMake config)
-  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libssl-dev
+  libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libssl-dev prometheus-cpp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # Python side of tests and tools (/usr/bin/python3; torch for the golden references)
   python3 python3-numpy python3-torch python3-grpcio
-  # deployment config lint (tests/deploy)
-  yamllint
+  # deployment config lint (tests/deploy), a real Prometheus for the scrape test
+  yamllint prometheus
 )
 
 SUDO=""

@@ -110,10 +110,12 @@ void StreamCore::AcceptFrame(const v1::FlameFrame& frame) {
   p.time_code = frame.time_code();
   p.received = Clock::now();
   stats_.set_frames_received(stats_.frames_received() + 1);
+  runtime_.metrics().frames_in.Increment();
   if (!lossless_ && !pending_.empty()) {
     if (pending_.back().camera && !p.camera) p.camera = pending_.back().camera;  // keep the camera update
     pending_.back() = std::move(p);
     stats_.set_frames_dropped_stale(stats_.frames_dropped_stale() + 1);
+    runtime_.metrics().frames_dropped_stale.Increment();
   } else {
     pending_.push_back(std::move(p));
   }
@@ -181,7 +183,14 @@ bool StreamCore::Turn() {
   frame.mutable_timings()->set_queue_ms(std::chrono::duration<double, std::milli>(Clock::now() - p.received).count());
   const absl::Status produced = ProduceFrame(runtime_.executor(), session_, p.params, p.sequence, &frame);
   std::vector<v1::AnimateResponse> responses;
-  if (produced.ok()) ChunkFrame(frame, runtime_.options().max_message_bytes, responses);
+  if (produced.ok()) {
+    ServerMetrics& metrics = runtime_.metrics();
+    metrics.frames_rendered.Increment();
+    metrics.ObserveStages(frame.timings());
+    metrics.frame_latency.Observe(std::chrono::duration<double>(Clock::now() - p.received).count());
+    metrics.BytesOut(frame.format(), frame.payload().size());
+    ChunkFrame(frame, runtime_.options().max_message_bytes, responses);
+  }
   std::lock_guard<std::mutex> lock(mu_);
   if (!produced.ok()) {
     scheduled_ = false;
@@ -204,6 +213,7 @@ void StreamCore::Push(std::vector<v1::AnimateResponse> responses, bool is_frame)
       if (o.frame_id != 0) {
         if (o.frame_start) {
           stats_.set_frames_dropped_stale(stats_.frames_dropped_stale() + 1);
+          runtime_.metrics().frames_dropped_stale.Increment();
           --frames_queued_out_;
         }
         continue;

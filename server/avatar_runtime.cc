@@ -1,5 +1,6 @@
 #include "server/avatar_runtime.h"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -31,6 +32,7 @@ absl::StatusOr<std::unique_ptr<AvatarRuntime>> AvatarRuntime::Create(const Serve
     std::fprintf(stderr, "gaia-server: skipped registry file %s (unreadable, or from another model)\n", file.c_str());
   }
   rt->cache_ = std::make_unique<IdentityCache>(options.cache_mb << 20);
+  rt->metrics_ = std::make_unique<ServerMetrics>(*rt->cache_);
   rt->executor_ = std::make_unique<Executor>(options.threads);
   return rt;
 }
@@ -38,7 +40,12 @@ absl::StatusOr<std::unique_ptr<AvatarRuntime>> AvatarRuntime::Create(const Serve
 absl::StatusOr<std::shared_ptr<const Identity>> AvatarRuntime::IdentityFor(const std::string& id) {
   const std::optional<ServerIdentitySpec> spec = registry_->Find(id);
   if (!spec) return absl::NotFoundError("identity_id: no identity '" + id + "' (CreateIdentity first)");
-  return cache_->Get(id, [&]() { return CreateIdentity(*rig_, *generator_, spec->spec, executor_->pool()); });
+  return cache_->Get(id, [&]() {
+    const auto start = std::chrono::steady_clock::now();
+    auto identity = CreateIdentity(*rig_, *generator_, spec->spec, executor_->pool());
+    metrics_->identity_generate.Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return identity;
+  });
 }
 
 std::unique_ptr<Avatar> AvatarRuntime::NewAvatar(std::shared_ptr<const Identity> identity, bool gaussian_output) {

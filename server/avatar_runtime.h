@@ -16,6 +16,7 @@
 #include "server/executor.h"
 #include "server/identity_cache.h"
 #include "server/identity_registry.h"
+#include "server/metrics.h"
 #include "server/proto_convert.h"
 #include "server/server_options.h"
 
@@ -36,6 +37,7 @@ class AvatarRuntime {
   IdentityRegistry& registry() { return *registry_; }
   IdentityCache& cache() { return *cache_; }
   Executor& executor() { return *executor_; }
+  ServerMetrics& metrics() { return *metrics_; }
 
   // Executor thread only. NOT_FOUND for an unregistered id; a cache miss regenerates.
   absl::StatusOr<std::shared_ptr<const Identity>> IdentityFor(const std::string& id);
@@ -56,6 +58,7 @@ class AvatarRuntime {
   std::unique_ptr<ProceduralGenerator> generator_;
   std::unique_ptr<IdentityRegistry> registry_;
   std::unique_ptr<IdentityCache> cache_;
+  std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<Executor> executor_;
 };
 

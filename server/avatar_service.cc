@@ -176,14 +176,24 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::Render(grpc::CallbackServerContext*
 
 grpc::ServerBidiReactor<v1::AnimateRequest, v1::AnimateResponse>* AvatarServiceImpl::Animate(
     grpc::CallbackServerContext*) {
-  if (draining_) return new RejectedStream(kDraining);
+  ServerMetrics& metrics = runtime_.metrics();
+  if (draining_) {
+    metrics.StreamRejected("draining");
+    return new RejectedStream(kDraining);
+  }
   if (active_streams_.fetch_add(1) >= runtime_.options().max_streams) {
     active_streams_.fetch_sub(1);
+    metrics.StreamRejected("resource_exhausted");
     return new RejectedStream(grpc::Status(
         grpc::RESOURCE_EXHAUSTED, absl::StrFormat("streams: %d open, the limit is %d (--max-streams)",
                                                   runtime_.options().max_streams, runtime_.options().max_streams)));
   }
-  auto core = std::make_shared<StreamCore>(runtime_, [this] { active_streams_.fetch_sub(1); });
+  metrics.streams_total.Increment();
+  metrics.streams_active.Increment();
+  auto core = std::make_shared<StreamCore>(runtime_, [this, &metrics] {
+    active_streams_.fetch_sub(1);
+    metrics.streams_active.Decrement();
+  });
   {
     std::lock_guard<std::mutex> lock(mu_);
     streams_.push_back(core);

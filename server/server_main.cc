@@ -2,7 +2,7 @@
 //
 //   gaia-server [--port 50051] [--threads N] [--cache-mb MB] [--head-model procedural|FILE.npz]
 //               [--generator procedural] [--weights FILE] [--max-streams N] [--max-resolution R]
-//               [--data-dir DIR] [--uv-resolution T] [--host ADDR]
+//               [--data-dir DIR] [--uv-resolution T] [--host ADDR] [--metrics-port P]
 //
 // Prints "gaia-server listening on HOST:PORT" once serving (--port 0 picks a free port).
 // SIGTERM/SIGINT: health NOT_SERVING, refuse new work, let open streams finish with an in-band
@@ -32,6 +32,7 @@ ABSL_FLAG(std::string, weights, "", "generator weights (neural generators)");
 ABSL_FLAG(int, max_streams, 16, "open Animate streams at most");
 ABSL_FLAG(int, max_resolution, 2048, "largest image side");
 ABSL_FLAG(std::string, data_dir, "", "directory of the identity registry (empty = in memory)");
+ABSL_FLAG(int, metrics_port, -1, "Prometheus /metrics port on --host (0 = any free port, -1 = off)");
 ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (Gaussians per identity ≈ 0.93·T²)");
 
 namespace gaia {
@@ -50,8 +51,12 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   o.max_resolution = absl::GetFlag(FLAGS_max_resolution);
   o.data_dir = absl::GetFlag(FLAGS_data_dir);
   o.uv_resolution = absl::GetFlag(FLAGS_uv_resolution);
+  o.metrics_port = absl::GetFlag(FLAGS_metrics_port);
   auto bad = [](const std::string& m) { return absl::InvalidArgumentError(m); };
   if (o.port < 0 || o.port > 65535) return bad(absl::StrFormat("--port: %d, must be in [0, 65535]", o.port));
+  if (o.metrics_port < -1 || o.metrics_port > 65535) {
+    return bad(absl::StrFormat("--metrics-port: %d, must be in [-1, 65535]", o.metrics_port));
+  }
   if (o.threads < 0 || o.threads > 256) return bad(absl::StrFormat("--threads: %d, must be in [0, 256]", o.threads));
   if (cache_mb < 0 || cache_mb > (1 << 20)) return bad(absl::StrFormat("--cache-mb: %d, must be in [0, 1048576]", cache_mb));
   o.cache_mb = static_cast<size_t>(cache_mb);
@@ -95,9 +100,14 @@ int Serve(const ServerOptions& options) {
     std::fprintf(stderr, "gaia-server: cannot listen on %s:%d\n", options.host.c_str(), options.port);
     return 2;
   }
+  int metrics_port = -1;
+  if (options.metrics_port >= 0) {
+    metrics_port = (*runtime)->metrics().Serve(absl::StrFormat("%s:%d", options.host, options.metrics_port));
+  }
   server->GetHealthCheckService()->SetServingStatus("gaia.v1.AvatarService", true);
-  std::printf("gaia-server listening on %s:%d (%d Gaussians per identity, %zu identities registered)\n",
-              options.host.c_str(), port, (*runtime)->rig().size(), (*runtime)->registry().size());
+  std::printf("gaia-server listening on %s:%d (metrics on %s:%d, %d Gaussians per identity, %zu identities registered)\n",
+              options.host.c_str(), port, options.host.c_str(), metrics_port, (*runtime)->rig().size(),
+              (*runtime)->registry().size());
   std::fflush(stdout);
 
   int signal = 0;

@@ -15,6 +15,9 @@ spec:
   template:
     metadata:
       labels: {app: gaia-server}
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9464"
     spec:
       terminationGracePeriodSeconds: 60
       securityContext:
@@ -24,9 +27,10 @@ spec:
       containers:
         - name: gaia-server
           image: registry.example.com/gaia-server:latest
-          args: ["--port", "50051", "--data-dir", "/var/lib/gaia", "--max-streams", "8"]
+          args: ["--port", "50051", "--metrics-port", "9464", "--data-dir", "/var/lib/gaia", "--max-streams", "8"]
           ports:
             - {name: grpc, containerPort: 50051}
+            - {name: metrics, containerPort: 9464}
           resources:
             requests: {cpu: "2", memory: 1Gi}
             limits: {cpu: "2", memory: 2Gi}
@@ -68,3 +72,26 @@ spec:
   minAvailable: 1
   selector:
     matchLabels: {app: gaia-server}
+---
+# Scale on open streams per pod (gaia_streams_active), served to the HPA by prometheus-adapter
+# (rule: seriesQuery 'gaia_streams_active{namespace!="",pod!=""}', metricsQuery
+# 'avg(<<.Series>>{<<.LabelMatchers>>}) by (<<.GroupBy>>)').
+apiVersion: autoscaling/v2
+kind: HorizontalPodAutoscaler
+metadata:
+  name: gaia-server
+spec:
+  scaleTargetRef:
+    apiVersion: apps/v1
+    kind: Deployment
+    name: gaia-server
+  minReplicas: 2
+  maxReplicas: 20
+  metrics:
+    - type: Pods
+      pods:
+        metric:
+          name: gaia_streams_active
+        target:
+          type: AverageValue
+          averageValue: "6"

@@ -28,7 +28,7 @@ std::string Deploy(const std::string& file) {
 TEST(DeployConfig, YamlIsLintClean) {
   const std::string dir = std::string(GAIA_SOURCE_DIR) + "/deploy";
   const CommandResult r = RunCommand("yamllint", "-s -c " + dir + "/.yamllint " + dir + "/docker-compose.yml " + dir +
-                                                     "/k8s " + dir + "/envoy");
+                                                     "/prometheus.yml " + dir + "/k8s " + dir + "/envoy");
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
@@ -44,7 +44,8 @@ TEST(DeployConfig, KubernetesUsesGrpcProbesAndDrains) {
   const std::string k8s = Deploy("k8s/gaia-server.yaml");
   for (const char* needle : {"grpc: {port: 50051, service: gaia.v1.AvatarService}", "preStop",
                              "terminationGracePeriodSeconds", "clusterIP: None", "kind: PodDisruptionBudget",
-                             "runAsNonRoot: true"}) {
+                             "runAsNonRoot: true", "kind: HorizontalPodAutoscaler", "name: gaia_streams_active",
+                             "--metrics-port"}) {
     EXPECT_THAT(k8s, HasSubstr(needle));
   }
 }

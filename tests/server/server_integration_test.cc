@@ -460,3 +460,72 @@ TEST(ServerIntegration, HealthcheckBinaryExitCodes) {
 
 }  // namespace
 }  // namespace gaia
+
+namespace gaia {
+namespace {
+
+// Runs a Python snippet with /usr/bin/python3 and returns its stdout.
+std::string Python(const std::string& code) {
+  const std::string path = std::string(GAIA_TEST_TMPDIR) + "/snippet." + std::to_string(getpid()) + ".py";
+  std::ofstream(path) << code;
+  return RunCommand(GAIA_PYTHON, path, false).output;
+}
+
+TEST(ServerIntegration, PrometheusScrapesTheMetricsEndpoint) {
+  std::vector<std::string> args = BaseArgs();
+  args.insert(args.end(), {"--metrics-port", "0"});
+  auto server = ServerProcess::Start(args);
+  ASSERT_NE(server, nullptr);
+  ASSERT_GT(server->metrics_port(), 0);
+  auto stub = server->Stub();
+  const std::string id = Create(*stub, 15);
+  std::vector<v1::FlameFrame> frames;
+  for (int i = 0; i < 5; ++i) frames.push_back(Frame(i, 0.2f * i));
+  ASSERT_TRUE(RunStream(*stub, Config(id, v1::JPEG, 64, v1::LOSSLESS), frames).status.ok());
+
+  const std::string metrics_url = "http://127.0.0.1:" + std::to_string(server->metrics_port()) + "/metrics";
+  const std::string text = Python("import urllib.request\nprint(urllib.request.urlopen('" + metrics_url +
+                                  "').read().decode())\n");
+  for (const char* name : {"gaia_frames_rendered_total 5", "gaia_frames_in_total 5", "gaia_streams_total 1",
+                           "gaia_streams_active 0", "gaia_identity_cache_misses_total 1",
+                           "gaia_frame_stage_seconds_bucket{stage=\"render\"", "gaia_out_bytes_total{output=\"jpeg\"}",
+                           "gaia_build_info{"}) {
+    EXPECT_THAT(text, HasSubstr(name));
+  }
+  EXPECT_THAT(text, ::testing::Not(HasSubstr(id))) << "no identity ids in labels";
+
+  // A real Prometheus scrapes it; its query API sees the counter that moved.
+  const auto dir = ScratchDir();
+  const int prometheus_port = std::stoi(Python(
+      "import socket\ns = socket.socket()\ns.bind(('127.0.0.1', 0))\nprint(s.getsockname()[1])\n"));
+  std::ofstream(dir / "prometheus.yml") << "global:\n  scrape_interval: 1s\nscrape_configs:\n  - job_name: gaia\n"
+                                        << "    static_configs:\n      - targets: ['127.0.0.1:"
+                                        << server->metrics_port() << "']\n";
+  const pid_t prometheus = fork();
+  if (prometheus == 0) {
+    const std::string config = "--config.file=" + (dir / "prometheus.yml").string();
+    const std::string storage = "--storage.tsdb.path=" + (dir / "data").string();
+    const std::string listen = "--web.listen-address=127.0.0.1:" + std::to_string(prometheus_port);
+    if (!freopen((dir / "prometheus.log").c_str(), "w", stderr)) _exit(126);
+    execl("/usr/bin/prometheus", "prometheus", config.c_str(), storage.c_str(), listen.c_str(), nullptr);
+    _exit(127);
+  }
+  const std::string query = "http://127.0.0.1:" + std::to_string(prometheus_port) +
+                            "/api/v1/query?query=gaia_frames_rendered_total";
+  const std::string value = Python(
+      "import json, time, urllib.request\n"
+      "for _ in range(120):\n"
+      "    try:\n"
+      "        r = json.load(urllib.request.urlopen('" + query + "'))['data']['result']\n"
+      "        if r:\n"
+      "            print(r[0]['value'][1]); break\n"
+      "    except Exception:\n"
+      "        pass\n"
+      "    time.sleep(0.25)\n");
+  kill(prometheus, SIGTERM);
+  waitpid(prometheus, nullptr, 0);
+  EXPECT_EQ(value, "5\n") << "Prometheus log: " << ReadBytes(dir / "prometheus.log").substr(0, 2000);
+}
+
+}  // namespace
+}  // namespace gaia

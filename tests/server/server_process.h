@@ -53,6 +53,7 @@ class ServerProcess {
       return nullptr;
     }
     p->port_ = std::stoi(m[1]);
+    if (std::regex_search(text, m, std::regex("metrics on 127\\.0\\.0\\.1:(\\d+)"))) p->metrics_port_ = std::stoi(m[1]);
     return p;
   }
 
@@ -65,6 +66,7 @@ class ServerProcess {
   }
 
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
+  int metrics_port() const { return metrics_port_; }  // −1 when off
   std::unique_ptr<v1::AvatarService::Stub> Stub() const {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(64 << 20);
@@ -85,6 +87,7 @@ class ServerProcess {
   pid_t pid_ = -1;
   FILE* out_ = nullptr;
   int port_ = 0;
+  int metrics_port_ = -1;
 };
 
 }  // namespace gaia

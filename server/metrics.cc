@@ -1,0 +1,100 @@
+#include "server/metrics.h"
+
+#include <grpcpp/grpcpp.h>
+#include <prometheus/collectable.h>
+#include <prometheus/metric_family.h>
+
+namespace gaia {
+namespace {
+
+using prometheus::BuildCounter;
+using prometheus::BuildGauge;
+using prometheus::BuildHistogram;
+
+// 1 ms … 2 s.
+prometheus::Histogram::BucketBoundaries LatencyBuckets() {
+  return {0.001, 0.002, 0.005, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.2, 0.5, 1, 2};
+}
+
+// The identity cache's own counters, read at scrape time.
+class CacheCollector : public prometheus::Collectable {
+ public:
+  explicit CacheCollector(const IdentityCache& cache) : cache_(cache) {}
+  std::vector<prometheus::MetricFamily> Collect() const override {
+    const IdentityCacheStats s = cache_.stats();
+    return {Family("gaia_identity_cache_hits_total", "Identity cache hits", prometheus::MetricType::Counter, s.hits),
+            Family("gaia_identity_cache_misses_total", "Identity cache misses (regenerations)",
+                   prometheus::MetricType::Counter, s.misses),
+            Family("gaia_identity_cache_evictions_total", "Identities evicted under the budget",
+                   prometheus::MetricType::Counter, s.evictions),
+            Family("gaia_identity_cache_bytes", "Bytes held by cached identities", prometheus::MetricType::Gauge,
+                   static_cast<double>(s.bytes)),
+            Family("gaia_identity_cache_entries", "Cached identities", prometheus::MetricType::Gauge,
+                   static_cast<double>(s.entries))};
+  }
+
+ private:
+  static prometheus::MetricFamily Family(const std::string& name, const std::string& help,
+                                         prometheus::MetricType type, double value) {
+    prometheus::MetricFamily f;
+    f.name = name;
+    f.help = help;
+    f.type = type;
+    prometheus::ClientMetric m;
+    if (type == prometheus::MetricType::Counter) {
+      m.counter.value = value;
+    } else {
+      m.gauge.value = value;
+    }
+    f.metric.push_back(m);
+    return f;
+  }
+  const IdentityCache& cache_;
+};
+
+}  // namespace
+
+ServerMetrics::ServerMetrics(const IdentityCache& cache)
+    : registry_(std::make_shared<prometheus::Registry>()),
+      streams_active(BuildGauge().Name("gaia_streams_active").Help("Open Animate streams").Register(*registry_).Add({})),
+      streams_total(BuildCounter().Name("gaia_streams_total").Help("Animate streams accepted").Register(*registry_).Add({})),
+      frames_in(BuildCounter().Name("gaia_frames_in_total").Help("FLAME frames received").Register(*registry_).Add({})),
+      frames_rendered(BuildCounter().Name("gaia_frames_rendered_total").Help("Frames produced (rendered or packed)").Register(*registry_).Add({})),
+      frames_dropped_stale(BuildCounter().Name("gaia_frames_dropped_total").Help("Frames dropped").Register(*registry_).Add({{"reason", "stale"}})),
+      frame_latency(BuildHistogram().Name("gaia_frame_latency_seconds").Help("Receipt of a frame to its response queued").Register(*registry_).Add({}, LatencyBuckets())),
+      identity_generate(BuildHistogram().Name("gaia_identity_generate_seconds").Help("Identity generation (cache misses)").Register(*registry_).Add({}, prometheus::Histogram::BucketBoundaries{0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5})),
+      rejected_(BuildCounter().Name("gaia_streams_rejected_total").Help("Animate streams refused").Register(*registry_)),
+      stages_(BuildHistogram().Name("gaia_frame_stage_seconds").Help("Time per frame stage").Register(*registry_)),
+      bytes_out_(BuildCounter().Name("gaia_out_bytes_total").Help("Payload bytes sent").Register(*registry_)),
+      cache_collector_(std::make_shared<CacheCollector>(cache)) {
+  BuildGauge()
+      .Name("gaia_build_info")
+      .Help("Build information")
+      .Register(*registry_)
+      .Add({{"version", "0.1.0"}, {"grpc_version", grpc::Version()}})
+      .Set(1);
+}
+
+int ServerMetrics::Serve(const std::string& address) {
+  exposer_ = std::make_unique<prometheus::Exposer>(address);
+  exposer_->RegisterCollectable(registry_);
+  exposer_->RegisterCollectable(cache_collector_);
+  const std::vector<int> ports = exposer_->GetListeningPorts();
+  return ports.empty() ? 0 : ports.front();
+}
+
+void ServerMetrics::StreamRejected(const std::string& reason) { rejected_.Add({{"reason", reason}}).Increment(); }
+
+void ServerMetrics::ObserveStages(const v1::StageTimings& t) {
+  for (const auto& [stage, ms] : {std::pair<const char*, double>{"expression", t.expression_ms()}, {"skin", t.skin_ms()},
+                                  {"render", t.render_ms()}, {"encode", t.encode_ms()}, {"queue", t.queue_ms()}}) {
+    stages_.Add({{"stage", stage}}, LatencyBuckets()).Observe(ms / 1000.0);
+  }
+}
+
+void ServerMetrics::BytesOut(v1::OutputFormat format, size_t bytes) {
+  const char* output = format == v1::PNG ? "png" : (format == v1::JPEG ? "jpeg" : "gaussians");
+  bytes_out_.Add({{"output", output}}).Increment(static_cast<double>(bytes));
+}
+
+}  // namespace gaia
