@@ -1,8 +1,11 @@
 #include "client/avatar_client.h"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 
 #include "absl/strings/str_format.h"
+#include "client/channel_credentials.h"
 
 namespace gaia::client {
 namespace {
@@ -16,7 +19,12 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& server) {
   // The server bounds its messages (ModelInfo.max_message_bytes, chunked payloads); a unary
   // Render of raw Gaussians can exceed gRPC's default 4 MiB receive limit.
   arguments.SetMaxReceiveMessageSize(-1);
-  return grpc::CreateCustomChannel(server, grpc::InsecureChannelCredentials(), arguments);
+  auto credentials = ChannelCredentialsFromEnvironment();
+  if (!credentials.ok()) {  // never fall back to plaintext silently
+    std::fprintf(stderr, "gaia-client: %s\n", std::string(credentials.status().message()).c_str());
+    std::exit(1);
+  }
+  return grpc::CreateCustomChannel(server, *credentials, arguments);
 }
 
 void SetUnaryDeadline(grpc::ClientContext& context) {

@@ -16,6 +16,6 @@ target_link_libraries(gaia-server PRIVATE gaia_server_lib gRPC::grpc++_reflectio
 # gaia-healthcheck: a small probe without core/ (Docker HEALTHCHECK, compose, tests).
 add_library(gaia_health_probe STATIC health_probe.cc)
 target_include_directories(gaia_health_probe PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gaia_health_probe PUBLIC gRPC::grpc++ PRIVATE gaia_warnings)
+target_link_libraries(gaia_health_probe PUBLIC gRPC::grpc++ PRIVATE gaia_channel_credentials gaia_warnings)
 add_executable(gaia-healthcheck health_check_main.cc)
 target_link_libraries(gaia-healthcheck PRIVATE gaia_health_probe gaia_warnings)

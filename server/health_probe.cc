@@ -1,5 +1,7 @@
 #include "server/health_probe.h"
 
+#include "client/channel_credentials.h"
+
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 
@@ -30,7 +32,9 @@ int DecodeStatus(const std::string& bytes) {
 
 HealthResult ProbeHealth(const std::string& address, const std::string& service, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::system_clock::now() + timeout;
-  auto channel = grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
+  auto credentials = ChannelCredentialsFromEnvironment();
+  if (!credentials.ok()) return {HealthOutcome::kConnectFailure, std::string(credentials.status().message())};
+  auto channel = grpc::CreateChannel(address, *credentials);
   if (!channel->WaitForConnected(deadline)) {
     return {HealthOutcome::kConnectFailure, "no connection to " + address};
   }

@@ -3,12 +3,15 @@
 //   gaia-server [--port 50051] [--threads N] [--cache-mb MB] [--head-model procedural|FILE.npz]
 //               [--generator procedural] [--weights FILE] [--max-streams N] [--max-resolution R]
 //               [--data-dir DIR] [--uv-resolution T] [--host ADDR] [--metrics-port P]
+//               [--tls-cert FILE --tls-key FILE] [--auth-tokens FILE]
 //
 // Prints "gaia-server listening on HOST:PORT" once serving (--port 0 picks a free port).
 // SIGTERM/SIGINT: health NOT_SERVING, refuse new work, let open streams finish with an in-band
 // status, shut down, exit 0.
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <cstdio>
 #include <string>
 
@@ -21,6 +24,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_format.h"
 #include "server/avatar_service.h"
+#include "server/token_auth.h"
 
 ABSL_FLAG(std::string, host, "0.0.0.0", "address to listen on");
 ABSL_FLAG(int, port, 50051, "port to listen on (0 = any free port)");
@@ -33,6 +37,9 @@ ABSL_FLAG(int, max_streams, 16, "open Animate streams at most");
 ABSL_FLAG(int, max_resolution, 2048, "largest image side");
 ABSL_FLAG(std::string, data_dir, "", "directory of the identity registry (empty = in memory)");
 ABSL_FLAG(int, metrics_port, -1, "Prometheus /metrics port on --host (0 = any free port, -1 = off)");
+ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS (with --tls-key)");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
+ABSL_FLAG(std::string, auth_tokens, "", "file of accepted bearer tokens, one per line (needs TLS or a loopback --host)");
 ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (Gaussians per identity ≈ 0.93·T²)");
 
 namespace gaia {
@@ -52,8 +59,12 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   o.data_dir = absl::GetFlag(FLAGS_data_dir);
   o.uv_resolution = absl::GetFlag(FLAGS_uv_resolution);
   o.metrics_port = absl::GetFlag(FLAGS_metrics_port);
+  o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
+  o.tls_key = absl::GetFlag(FLAGS_tls_key);
+  o.auth_tokens = absl::GetFlag(FLAGS_auth_tokens);
   auto bad = [](const std::string& m) { return absl::InvalidArgumentError(m); };
   if (o.port < 0 || o.port > 65535) return bad(absl::StrFormat("--port: %d, must be in [0, 65535]", o.port));
+  if (o.tls_cert.empty() != o.tls_key.empty()) return bad("--tls-cert and --tls-key: give both or neither");
   if (o.metrics_port < -1 || o.metrics_port > 65535) {
     return bad(absl::StrFormat("--metrics-port: %d, must be in [-1, 65535]", o.metrics_port));
   }
@@ -70,6 +81,37 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
     return bad(absl::StrFormat("--uv-resolution: %d, must be in [16, 1024]", o.uv_resolution));
   }
   return o;
+}
+
+std::string ReadPem(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// TLS when a certificate is given; else, with tokens, local (loopback-only) credentials, since
+// gRPC carries call credentials only on secure channels; else plaintext.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFor(const ServerOptions& o) {
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  if (!o.tls_cert.empty()) {
+    grpc::SslServerCredentialsOptions ssl;
+    const std::string cert = ReadPem(o.tls_cert), key = ReadPem(o.tls_key);
+    if (cert.empty()) return absl::InvalidArgumentError("--tls-cert: cannot read " + o.tls_cert);
+    if (key.empty()) return absl::InvalidArgumentError("--tls-key: cannot read " + o.tls_key);
+    ssl.pem_key_cert_pairs.push_back({key, cert});
+    credentials = grpc::SslServerCredentials(ssl);
+  } else if (!o.auth_tokens.empty()) {
+    credentials = grpc::experimental::LocalServerCredentials(LOCAL_TCP);
+  } else {
+    return grpc::InsecureServerCredentials();
+  }
+  if (!o.auth_tokens.empty()) {
+    auto tokens = ReadTokenFile(o.auth_tokens);
+    if (!tokens.ok()) return tokens.status();
+    credentials->SetAuthMetadataProcessor(std::make_shared<TokenAuthProcessor>(*std::move(tokens)));
+  }
+  return credentials;
 }
 
 int Serve(const ServerOptions& options) {
@@ -90,8 +132,12 @@ int Serve(const ServerOptions& options) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(absl::StrFormat("%s:%d", options.host, options.port), grpc::InsecureServerCredentials(),
-                           &port);
+  auto credentials = ServerCredentialsFor(options);
+  if (!credentials.ok()) {
+    std::fprintf(stderr, "gaia-server: %s\n", std::string(credentials.status().message()).c_str());
+    return 2;
+  }
+  builder.AddListeningPort(absl::StrFormat("%s:%d", options.host, options.port), *credentials, &port);
   builder.RegisterService(&service);
   builder.SetMaxReceiveMessageSize(options.max_message_bytes);
   builder.SetMaxSendMessageSize(options.max_message_bytes);

@@ -18,7 +18,9 @@ struct ServerOptions {
   int max_resolution = 2048;
   std::string data_dir;              // identity registry; empty = in memory
   int uv_resolution = 256;
-  int metrics_port = -1;             // Prometheus /metrics; 0 = any free port, −1 = off
+  int metrics_port = -1;
+  std::string tls_cert, tls_key;     // TLS when both are set
+  std::string auth_tokens;           // file of bearer tokens; empty = no authentication             // Prometheus /metrics; 0 = any free port, −1 = off
   int max_message_bytes = 4 << 20;   // no response message is larger
   double drain_seconds = 5.0;        // SIGTERM: time streams get to finish
 };
