@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   # toolchain
-  build-essential cmake ninja-build pkg-config git ca-certificates
+  build-essential cmake ninja-build pkg-config git ca-certificates openssl
   # core libraries
   libeigen3-dev libabsl-dev libzip-dev zlib1g-dev nlohmann-json3-dev libopenimageio-dev
   # gRPC service (protobuf-compiler-grpc must sit beside libgrpc++-dev for its CMake config)
