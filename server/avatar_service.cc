@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_format.h"
 #include "server/frame_producer.h"
+#include "server/token_auth.h"
 
 namespace gaia {
 namespace {
@@ -174,8 +175,22 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::Render(grpc::CallbackServerContext*
   return reactor;
 }
 
+namespace {
+
+// Who a stream belongs to: the authenticated client, else the peer's address without its port.
+std::string ClientOf(grpc::CallbackServerContext* ctx) {
+  if (auto auth = ctx->auth_context()) {
+    const auto values = auth->FindPropertyValues(kClientProperty);
+    if (!values.empty()) return std::string(values.front().data(), values.front().size());
+  }
+  const std::string peer = ctx->peer();
+  return "peer:" + peer.substr(0, peer.rfind(':'));
+}
+
+}  // namespace
+
 grpc::ServerBidiReactor<v1::AnimateRequest, v1::AnimateResponse>* AvatarServiceImpl::Animate(
-    grpc::CallbackServerContext*) {
+    grpc::CallbackServerContext* ctx) {
   ServerMetrics& metrics = runtime_.metrics();
   if (draining_) {
     metrics.StreamRejected("draining");
@@ -188,11 +203,27 @@ grpc::ServerBidiReactor<v1::AnimateRequest, v1::AnimateResponse>* AvatarServiceI
         grpc::RESOURCE_EXHAUSTED, absl::StrFormat("streams: %d open, the limit is %d (--max-streams)",
                                                   runtime_.options().max_streams, runtime_.options().max_streams)));
   }
+  const std::string client = ClientOf(ctx);
+  const int per_client = runtime_.options().max_streams_per_client;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (per_client > 0 && streams_per_client_[client] >= per_client) {
+      active_streams_.fetch_sub(1);
+      metrics.StreamRejected("client_limit");
+      return new RejectedStream(grpc::Status(
+          grpc::RESOURCE_EXHAUSTED,
+          absl::StrFormat("streams: this client has %d open, the limit is %d (--max-streams-per-client)", per_client,
+                          per_client)));
+    }
+    ++streams_per_client_[client];
+  }
   metrics.streams_total.Increment();
   metrics.streams_active.Increment();
-  auto core = std::make_shared<StreamCore>(runtime_, [this, &metrics] {
+  auto core = std::make_shared<StreamCore>(runtime_, [this, &metrics, client] {
     active_streams_.fetch_sub(1);
     metrics.streams_active.Decrement();
+    std::lock_guard<std::mutex> lock(mu_);
+    if (--streams_per_client_[client] == 0) streams_per_client_.erase(client);
   });
   {
     std::lock_guard<std::mutex> lock(mu_);

@@ -10,6 +10,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <functional>
+#include <map>
+#include <string>
 #include <thread>
 #include <memory>
 #include <mutex>
@@ -56,6 +58,7 @@ class AvatarServiceImpl final : public v1::AvatarService::CallbackService {
   std::atomic<int> active_streams_{0};
   std::mutex mu_;
   std::vector<std::weak_ptr<StreamCore>> streams_;
+  std::map<std::string, int> streams_per_client_;
   std::condition_variable stop_cv_;
   bool stop_ = false;
   std::thread keepalive_;

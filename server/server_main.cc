@@ -35,6 +35,7 @@ ABSL_FLAG(std::string, generator, "procedural", "identity generator");
 ABSL_FLAG(std::string, weights, "", "generator weights (neural generators)");
 ABSL_FLAG(int, max_streams, 16, "open Animate streams at most");
 ABSL_FLAG(int, max_resolution, 2048, "largest image side");
+ABSL_FLAG(int, max_streams_per_client, 0, "open streams per client (its token, else its address); 0 = no limit");
 ABSL_FLAG(std::string, data_dir, "", "directory of the identity registry (empty = in memory)");
 ABSL_FLAG(int, metrics_port, -1, "Prometheus /metrics port on --host (0 = any free port, -1 = off)");
 ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS (with --tls-key)");
@@ -56,6 +57,7 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   o.weights = absl::GetFlag(FLAGS_weights);
   o.max_streams = absl::GetFlag(FLAGS_max_streams);
   o.max_resolution = absl::GetFlag(FLAGS_max_resolution);
+  o.max_streams_per_client = absl::GetFlag(FLAGS_max_streams_per_client);
   o.data_dir = absl::GetFlag(FLAGS_data_dir);
   o.uv_resolution = absl::GetFlag(FLAGS_uv_resolution);
   o.metrics_port = absl::GetFlag(FLAGS_metrics_port);
@@ -73,6 +75,9 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   o.cache_mb = static_cast<size_t>(cache_mb);
   if (o.max_streams < 1 || o.max_streams > 10000) {
     return bad(absl::StrFormat("--max-streams: %d, must be in [1, 10000]", o.max_streams));
+  }
+  if (o.max_streams_per_client < 0 || o.max_streams_per_client > 10000) {
+    return bad(absl::StrFormat("--max-streams-per-client: %d, must be in [0, 10000]", o.max_streams_per_client));
   }
   if (o.max_resolution < 16 || o.max_resolution > 8192) {
     return bad(absl::StrFormat("--max-resolution: %d, must be in [16, 8192]", o.max_resolution));

@@ -15,6 +15,7 @@ struct ServerOptions {
   std::string generator = "procedural";
   std::string weights;               // neural generators (not available yet)
   int max_streams = 16;
+  int max_streams_per_client = 0;    // 0 = no per-client limit (client = token, else peer address)
   int max_resolution = 2048;
   std::string data_dir;              // identity registry; empty = in memory
   int uv_resolution = 256;

@@ -1,5 +1,6 @@
 #include "server/token_auth.h"
 
+#include <cstdio>
 #include <fstream>
 
 #include "absl/strings/ascii.h"
@@ -18,6 +19,14 @@ bool ConstantTimeEquals(std::string_view a, std::string_view b) {
 }
 
 }  // namespace
+
+std::string ClientDigest(std::string_view token) {
+  uint64_t h = 0xCBF29CE484222325ull;  // FNV-1a, 64-bit: a stable short name, not a secret
+  for (unsigned char c : token) h = (h ^ c) * 0x100000001B3ull;
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
 
 absl::StatusOr<std::set<std::string>> ReadTokenFile(const std::string& path) {
   std::ifstream in(path);
@@ -38,7 +47,7 @@ bool TokenAuthProcessor::Accepts(std::string_view presented) const {
   return ok;
 }
 
-grpc::Status TokenAuthProcessor::Process(const InputMetadata& auth_metadata, grpc::AuthContext*,
+grpc::Status TokenAuthProcessor::Process(const InputMetadata& auth_metadata, grpc::AuthContext* context,
                                          OutputMetadata* consumed_auth_metadata, OutputMetadata*) {
   const auto path = auth_metadata.find(":path");
   if (path != auth_metadata.end() && std::string_view(path->second.data(), path->second.size()).rfind(
@@ -54,6 +63,11 @@ grpc::Status TokenAuthProcessor::Process(const InputMetadata& auth_metadata, grp
     return grpc::Status(grpc::UNAUTHENTICATED, "authorization: the bearer token is not valid");
   }
   consumed_auth_metadata->insert({"authorization", std::string(value)});
+  // The client, for per-client limits: a digest of its token (the token itself stays out of
+  // every log and label).
+  if (context->FindPropertyValues(kClientProperty).empty()) {
+    context->AddProperty(kClientProperty, "token:" + ClientDigest(value.substr(kBearer.size())));
+  }
   return grpc::Status::OK;
 }
 

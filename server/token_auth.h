@@ -17,6 +17,10 @@
 
 namespace gaia {
 
+// AuthContext property naming the authenticated client ("token:<digest>").
+inline constexpr char kClientProperty[] = "gaia_client";
+std::string ClientDigest(std::string_view token);
+
 // Reads the token file; INVALID_ARGUMENT naming --auth-tokens when it is unreadable or empty.
 absl::StatusOr<std::set<std::string>> ReadTokenFile(const std::string& path);
 

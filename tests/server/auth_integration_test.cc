@@ -97,3 +97,57 @@ TEST(AuthIntegration, BadTlsAndTokenFlagsAreRefused) {
 
 }  // namespace
 }  // namespace gaia
+
+namespace gaia {
+namespace {
+
+TEST(AuthIntegration, PerClientStreamLimitCountsByToken) {
+  const auto dir = ScratchDir();
+  std::ofstream(dir / "tokens") << "alice\nbob\n";
+  auto server = ServerProcess::Start({"--uv-resolution", "32", "--auth-tokens", (dir / "tokens").string(),
+                                      "--max-streams-per-client", "1"});
+  ASSERT_NE(server, nullptr);
+  auto stub_for = [&](const std::string& token) {
+    return v1::AvatarService::NewStub(grpc::CreateChannel(
+        server->address(), grpc::CompositeChannelCredentials(grpc::experimental::LocalCredentials(LOCAL_TCP),
+                                                             grpc::AccessTokenCredentials(token))));
+  };
+  auto alice = stub_for("alice");
+  std::string id;
+  {
+    grpc::ClientContext ctx;
+    v1::CreateIdentityRequest request;
+    v1::Identity identity;
+    ASSERT_TRUE(alice->CreateIdentity(&ctx, request, &identity).ok());
+    id = identity.id();
+  }
+  v1::AnimateRequest config;
+  config.mutable_config()->set_identity_id(id);
+  config.mutable_config()->mutable_output()->set_width(32);
+  grpc::ClientContext first_ctx;
+  auto first = alice->Animate(&first_ctx);
+  ASSERT_TRUE(first->Write(config));
+  v1::AnimateResponse echo;
+  ASSERT_TRUE(first->Read(&echo));  // alice's first stream is open
+  auto status_of_second_stream = [&](v1::AvatarService::Stub& stub) {
+    grpc::ClientContext ctx;
+    auto stream = stub.Animate(&ctx);
+    stream->Write(config);
+    stream->WritesDone();
+    v1::AnimateResponse r;
+    while (stream->Read(&r)) {
+    }
+    return stream->Finish();
+  };
+  const grpc::Status again = status_of_second_stream(*stub_for("alice"));
+  EXPECT_EQ(again.error_code(), grpc::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(again.error_message(), ::testing::HasSubstr("--max-streams-per-client"));
+  EXPECT_TRUE(status_of_second_stream(*stub_for("bob")).ok()) << "another client has its own budget";
+  first->WritesDone();
+  while (first->Read(&echo)) {
+  }
+  EXPECT_TRUE(first->Finish().ok());
+}
+
+}  // namespace
+}  // namespace gaia
