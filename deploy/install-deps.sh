@@ -14,8 +14,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # Python side of tests and tools (/usr/bin/python3; torch for the golden references)
   python3 python3-numpy python3-torch python3-grpcio
-  # deployment config lint (tests/deploy), a real Prometheus for the scrape test
-  yamllint prometheus
+  # deployment config lint (tests/deploy), a real Prometheus for the scrape test, nginx as the
+  # gRPC proxy of the scale-out test
+  yamllint prometheus nginx
 )
 
 SUDO=""

@@ -106,8 +106,19 @@ absl::Status IdentityRegistry::Put(const std::string& id, const ServerIdentitySp
 std::optional<ServerIdentitySpec> IdentityRegistry::Find(const std::string& id) const {
   std::lock_guard<std::mutex> lock(mu_);
   auto it = specs_.find(id);
-  if (it == specs_.end()) return std::nullopt;
-  return it->second;
+  if (it != specs_.end()) return it->second;
+  // Replicas may share the directory: an id another one registered is read on first use.
+  if (dir_.empty() || id.size() != 64 || id.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    return std::nullopt;
+  }
+  std::ifstream in(fs::path(dir_) / (id + ".json"));
+  if (!in) return std::nullopt;
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto spec = FromJson(text.str());
+  if (!spec || IdentityId(fingerprint_, *spec) != id) return std::nullopt;
+  specs_[id] = *spec;
+  return spec;
 }
 
 bool IdentityRegistry::Remove(const std::string& id) {

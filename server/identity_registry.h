@@ -4,7 +4,8 @@
 // directory each spec is a file DIR/identities/<id>.json written crash-safely (temporary file,
 // fsync, rename, fsync of the directory), so ids survive a restart (and a crash at any point
 // leaves either the old or the new state); files that do not parse, or whose content does not
-// hash to their name, are skipped at load and reported. Thread-safe.
+// hash to their name, are skipped at load and reported. Replicas may share the directory: an id
+// not known in memory is looked up on disk on first use. Thread-safe.
 #pragma once
 
 #include <map>
@@ -37,7 +38,7 @@ class IdentityRegistry {
   std::string dir_;
   std::string fingerprint_;
   mutable std::mutex mu_;
-  std::map<std::string, ServerIdentitySpec> specs_;
+  mutable std::map<std::string, ServerIdentitySpec> specs_;  // Find caches ids read from disk
 };
 
 }  // namespace gaia
