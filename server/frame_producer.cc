@@ -2,12 +2,12 @@
 
 #include <chrono>
 
+#include "core/util/timing.h"
+
 namespace gaia {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 // Room left for the other fields of a chunk message.
 constexpr size_t kChunkHeadroom = 1024;

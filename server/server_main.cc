@@ -10,8 +10,6 @@
 // status, shut down, exit 0.
 #include <csignal>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <cstdio>
 #include <string>
 
@@ -23,8 +21,10 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_format.h"
+#include "core/io/file_bytes.h"
 #include "server/avatar_service.h"
 #include "server/token_auth.h"
+#include "tools/dashed_flags.h"
 
 ABSL_FLAG(std::string, host, "0.0.0.0", "address to listen on");
 ABSL_FLAG(int, port, 50051, "port to listen on (0 = any free port)");
@@ -88,11 +88,11 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   return o;
 }
 
-std::string ReadPem(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+// A PEM file given by `flag`; INVALID_ARGUMENT naming the flag when unreadable or empty.
+absl::StatusOr<std::string> ReadPem(const std::string& flag, const std::string& path) {
+  absl::StatusOr<std::string> pem = ReadFileBytes(path, "PEM");
+  if (!pem.ok() || pem->empty()) return absl::InvalidArgumentError(flag + ": cannot read " + path);
+  return pem;
 }
 
 // TLS when a certificate is given; else, with tokens, local (loopback-only) credentials, since
@@ -101,10 +101,11 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ServerCredentialsFor(co
   std::shared_ptr<grpc::ServerCredentials> credentials;
   if (!o.tls_cert.empty()) {
     grpc::SslServerCredentialsOptions ssl;
-    const std::string cert = ReadPem(o.tls_cert), key = ReadPem(o.tls_key);
-    if (cert.empty()) return absl::InvalidArgumentError("--tls-cert: cannot read " + o.tls_cert);
-    if (key.empty()) return absl::InvalidArgumentError("--tls-key: cannot read " + o.tls_key);
-    ssl.pem_key_cert_pairs.push_back({key, cert});
+    absl::StatusOr<std::string> cert = ReadPem("--tls-cert", o.tls_cert);
+    if (!cert.ok()) return cert.status();
+    absl::StatusOr<std::string> key = ReadPem("--tls-key", o.tls_key);
+    if (!key.ok()) return key.status();
+    ssl.pem_key_cert_pairs.push_back({*key, *cert});
     credentials = grpc::SslServerCredentials(ssl);
   } else if (!o.auth_tokens.empty()) {
     credentials = grpc::experimental::LocalServerCredentials(LOCAL_TCP);
@@ -184,13 +185,7 @@ int Serve(const ServerOptions& options) {
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage("gaia-server [--port 50051] [--threads N] [--cache-mb MB] [--head-model procedural|FILE.npz] ...");
-  // Dashes in flag names, as documented (--cache-mb); Abseil spells them with underscores.
-  std::vector<std::string> args(argv, argv + argc);
-  for (std::string& a : args) {
-    if (a.rfind("--", 0) != 0) continue;
-    const size_t end = std::min(a.find('='), a.size());
-    std::replace(a.begin() + 2, a.begin() + static_cast<std::ptrdiff_t>(end), '-', '_');
-  }
+  std::vector<std::string> args = gaia::DashesToUnderscores(argc, argv);
   std::vector<char*> pointers;
   for (std::string& a : args) pointers.push_back(a.data());
   absl::ParseCommandLine(static_cast<int>(pointers.size()), pointers.data());

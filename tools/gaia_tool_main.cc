@@ -24,6 +24,7 @@
 #include "core/io/obj.h"
 #include "core/util/status_macros.h"
 #include "tools/avatar_command.h"
+#include "tools/dashed_flags.h"
 #include "tools/head_preview.h"
 #include "tools/render_ply_command.h"
 
@@ -134,17 +135,6 @@ absl::Status Run(const std::vector<char*>& args) {
   return absl::InvalidArgumentError("unknown command '" + command +
                                     "' (expected mesh, contact-sheet, export-head, render-ply, "
                                     "render, export-ply or avatar-sheet)");
-}
-
-// The command lines spell flags with dashes (--head-model); Abseil names them with underscores.
-std::vector<std::string> DashesToUnderscores(int argc, char** argv) {
-  std::vector<std::string> args(argv, argv + argc);
-  for (std::string& a : args) {
-    if (a.rfind("--", 0) != 0) continue;
-    const size_t end = std::min(a.find('='), a.size());
-    std::replace(a.begin() + 2, a.begin() + static_cast<std::ptrdiff_t>(end), '-', '_');
-  }
-  return args;
 }
 
 }  // namespace

@@ -3,15 +3,12 @@
 #include <chrono>
 
 #include "core/avatar/polar_rotation.h"
+#include "core/util/timing.h"
 
 namespace gaia {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 constexpr int kChunk = 2048;
 

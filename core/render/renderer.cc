@@ -9,6 +9,7 @@
 #include "core/render/internal/preprocess.h"
 #include "core/render/internal/raster.h"
 #include "core/util/parallel.h"
+#include "core/util/timing.h"
 
 namespace gaia {
 
@@ -42,14 +43,6 @@ Renderer::Renderer(int num_threads, RasterKernel kernel)
 Renderer::~Renderer() = default;
 
 const char* Renderer::kernel_name() const { return impl_->kernel_name; }
-
-namespace {
-
-double MsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 void Renderer::Render(const GaussianCloud& cloud, const Camera& camera, const RenderOptions& options,
                       RenderOutput& out) {
