@@ -17,10 +17,20 @@ PACKAGES=(
   # deployment config lint (tests/deploy), a real Prometheus for the scrape test, nginx as the
   # gRPC proxy of the scale-out test
   yamllint prometheus nginx
+  # neural generator kernels
+  libdnnl-dev
+  # web viewer (Boost.Beast HTTP + WebSocket) and its browser test (Debian chromium, Playwright)
+  libboost-dev chromium
+  # sanitizer and libFuzzer builds (clang's runtimes)
+  clang libclang-rt-14-dev
 )
 
 SUDO=""
 if [[ "$(id -u)" -ne 0 ]]; then SUDO="sudo"; fi
+
+# Node.js and npm (the foreign @grpc/grpc-js client test, Playwright for the viewer test): Debian's
+# nodejs and npm unless the machine already carries a Node.js with its npm.
+if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(nodejs npm); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
