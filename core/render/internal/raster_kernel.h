@@ -27,15 +27,15 @@ typename S::V Exp2Fraction(const typename S::V& f) {
 // Tile gather layout (RasterScratch::tile.f[...]).
 enum TileField { kU, kV, kA, kB, kC, kLevel, kLogO, kR, kG, kBl, kZ, kInvA, kDet, kYLo, kYHi, kNumTileFields };
 
+// Gathers entries [begin, end) of the tile's list of n splats into the tile SoA; once the whole
+// list is in, pads it to whole vectors with splats that cull themselves (empty extent, level −1).
 template <class S>
-int GatherTile(const RasterJob& job, int tile, RasterScratch& scratch) {
-  const int64_t begin = job.lists->offsets[tile], end = job.lists->offsets[tile + 1];
-  const int n = static_cast<int>(end - begin);
+void GatherRange(const RasterJob& job, int tile, RasterScratch& scratch, int begin, int end, int n) {
   auto& t = scratch.tile.f;
-  const int32_t* entries = job.lists->entries.data() + begin;
+  const int32_t* entries = job.lists->entries.data() + job.lists->offsets[tile];
   const SplatRecord* records = job.splats->records.data();
   constexpr int kPrefetchAhead = 24;  // records are scattered in memory: hide the misses
-  for (int k = 0; k < n; ++k) {
+  for (int k = begin; k < end; ++k) {
     if (k + kPrefetchAhead < n) __builtin_prefetch(&records[entries[k + kPrefetchAhead]]);
     const SplatRecord& rec = records[entries[k]];
     t[kU][k] = rec.u;
@@ -54,7 +54,7 @@ int GatherTile(const RasterJob& job, int tile, RasterScratch& scratch) {
     t[kYLo][k] = rec.y_lo;
     t[kYHi][k] = rec.y_hi;
   }
-  // Pad to whole vectors with splats that cull themselves (empty extent, level −1).
+  if (end < n) return;
   for (int k = n; k < n + S::kLanes; ++k) {
     for (auto& v : t) v[k] = 0.0f;
     t[kA][k] = t[kInvA][k] = 1.0f;
@@ -62,7 +62,6 @@ int GatherTile(const RasterJob& job, int tile, RasterScratch& scratch) {
     t[kYLo][k] = 1.0f;  // empty vertical extent: y_lo > y_hi
     t[kYHi][k] = -1.0f;
   }
-  return n;
 }
 
 // Rows are blended in bands of S::kRows (2 for AVX2, 4 for AVX-512: four independent T chains
@@ -88,8 +87,10 @@ typename S::M RowTest(const typename S::V& a, const typename S::V& b, const type
                                           S::Ge(S::Add(centre, half), S::Set1(x_lo))));
 }
 
+// Culls the tile splats [begin, end) (begin a multiple of S::kLanes) for the band at pixel-centre
+// row py into the band layout; returns how many were kept.
 template <class S>
-int CullBand(RasterScratch& scratch, int n, float py, float x_lo, float x_hi) {
+int CullBand(RasterScratch& scratch, int begin, int end, float py, float x_lo, float x_hi) {
   using V = typename S::V;
   constexpr int kRows = S::kRows;
   auto& t = scratch.tile.f;
@@ -97,7 +98,7 @@ int CullBand(RasterScratch& scratch, int n, float py, float x_lo, float x_hi) {
   const V zero = S::Set1(0.0f), half_neg = S::Set1(-0.5f);
   const V band_lo = S::Set1(py - 0.5f), band_hi = S::Set1(py + kRows - 0.5f);
   int m = 0;
-  for (int k = 0; k < n; k += S::kLanes) {
+  for (int k = begin; k < end; k += S::kLanes) {
     const typename S::M rows = S::And(S::Le(S::Load(&t[kYLo][k]), band_hi), S::Ge(S::Load(&t[kYHi][k]), band_lo));
     if (!S::Any(rows)) continue;
     const V a = S::Load(&t[kA][k]), b = S::Load(&t[kB][k]), u = S::Load(&t[kU][k]);
@@ -127,102 +128,136 @@ int CullBand(RasterScratch& scratch, int n, float py, float x_lo, float x_hi) {
   return m;
 }
 
-// Blends the band of S::kRows tile rows from y, 16 pixels from x0: kRows × kGroups vectors of
-// S::kLanes pixels, each with its own T, colour and depth accumulators.
+// The blend state of a band of S::kRows tile rows from y, 16 pixels from x0: kRows × kGroups
+// vectors of S::kLanes pixels, each with its own T, colour and depth accumulators. The band's
+// splats arrive in front-to-back chunks (Blend), so culling stops when the band is saturated.
 template <class S, bool kDepth>
-void BlendBand(const RasterJob& job, const RasterScratch& scratch, int m, int x0, int y) {
+struct BandBlender {
   using V = typename S::V;
   using M = typename S::M;
-  constexpr int kGroups = kTileSize / S::kLanes;
-  constexpr int kRows = S::kRows;
-  constexpr int kChains = kRows * kGroups;  // chain c: row c / kGroups, group c % kGroups
-  const auto& r = scratch.row.f;
+  static constexpr int kGroups = kTileSize / S::kLanes;
+  static constexpr int kRows = S::kRows;
+  static constexpr int kChains = kRows * kGroups;  // chain c: row c / kGroups, group c % kGroups
+
   V px[kGroups], t[kChains], cr[kChains], cg[kChains], cb[kChains], cz[kChains];
   M active[kChains];
-  for (int g = 0; g < kGroups; ++g) {
-    px[g] = S::Add(S::Lane(), S::Set1(static_cast<float>(x0 + g * S::kLanes) + 0.5f));
-  }
-  for (int c = 0; c < kChains; ++c) {
-    t[c] = S::Set1(1.0f);
-    cr[c] = cg[c] = cb[c] = cz[c] = S::Set1(0.0f);
-    active[c] = (y + c / kGroups < job.height) ? S::True() : S::False();
-  }
-  const V min_alpha = S::Set1(1.0f / 255.0f), max_alpha = S::Set1(0.99f);
-  const V cutoff = S::Set1(kLogMinAlpha - 1e-4f), t_min = S::Set1(1e-4f), one = S::Set1(1.0f);
-  for (int k = 0; k < m; ++k) {
-    const V u = S::Set1(r[kBandU][k]), a2 = S::Set1(r[kBandA2][k]);
-    V q1[kRows], q0[kRows];
-    for (int row = 0; row < kRows; ++row) {
-      q1[row] = S::Set1(r[BandQ1(row)][k]);
-      q0[row] = S::Set1(r[BandQ0(row)][k]);
+
+  BandBlender(const RasterJob& job, int x0, int y) {
+    for (int g = 0; g < kGroups; ++g) {
+      px[g] = S::Add(S::Lane(), S::Set1(static_cast<float>(x0 + g * S::kLanes) + 0.5f));
     }
-    // Quick reject first: one branch for all chains when no lane comes near α = 1/255.
-    V p[kChains];
-    M near[kChains];
-    bool any_near = false;
     for (int c = 0; c < kChains; ++c) {
-      const int row = c / kGroups, g = c % kGroups;
-      const V dx = S::Sub(u, px[g]);
-      p[c] = S::Fma(dx, S::Fma(a2, dx, q1[row]), q0[row]);  // power + ln o
-      near[c] = S::And(active[c], S::Ge(p[c], cutoff));
-      any_near = any_near || S::Any(near[c]);
+      t[c] = S::Set1(1.0f);
+      cr[c] = cg[c] = cb[c] = cz[c] = S::Set1(0.0f);
+      active[c] = (y + c / kGroups < job.height) ? S::True() : S::False();
     }
-    if (!any_near) continue;
-    bool any_active = false;
+  }
+
+  // Blends the band's next m culled splats; false once every pixel of the band is done.
+  bool Blend(const RasterScratch& scratch, int m) {
+    const auto& r = scratch.row.f;
+    const V min_alpha = S::Set1(1.0f / 255.0f), max_alpha = S::Set1(0.99f);
+    const V cutoff = S::Set1(kLogMinAlpha - 1e-4f), t_min = S::Set1(1e-4f), one = S::Set1(1.0f);
+    for (int k = 0; k < m; ++k) {
+      const V u = S::Set1(r[kBandU][k]), a2 = S::Set1(r[kBandA2][k]);
+      V q1[kRows], q0[kRows];
+      for (int row = 0; row < kRows; ++row) {
+        q1[row] = S::Set1(r[BandQ1(row)][k]);
+        q0[row] = S::Set1(r[BandQ0(row)][k]);
+      }
+      // Quick reject first: one branch for all chains when no lane comes near α = 1/255.
+      V p[kChains];
+      M near[kChains];
+      bool any_near = false;
+      for (int c = 0; c < kChains; ++c) {
+        const int row = c / kGroups, g = c % kGroups;
+        const V dx = S::Sub(u, px[g]);
+        p[c] = S::Fma(dx, S::Fma(a2, dx, q1[row]), q0[row]);  // power + ln o
+        near[c] = S::And(active[c], S::Ge(p[c], cutoff));
+        any_near = any_near || S::Any(near[c]);
+      }
+      if (!any_near) continue;
+      bool any_active = false;
+      for (int c = 0; c < kChains; ++c) {
+        const V alpha = S::Min(max_alpha, S::Exp(S::Max(p[c], S::Set1(-20.0f))));
+        const M valid = S::And(near[c], S::Ge(alpha, min_alpha));
+        const V t_next = S::Mul(t[c], S::Sub(one, alpha));
+        const M saturate = S::And(valid, S::Lt(t_next, t_min));  // not blended; lane is done
+        const M blend = S::AndNot(saturate, valid);
+        const V w = S::Mul(alpha, t[c]);
+        cr[c] = S::MaskFma(blend, w, S::Set1(r[kBandR][k]), cr[c]);
+        cg[c] = S::MaskFma(blend, w, S::Set1(r[kBandG][k]), cg[c]);
+        cb[c] = S::MaskFma(blend, w, S::Set1(r[kBandB][k]), cb[c]);
+        if constexpr (kDepth) cz[c] = S::MaskFma(blend, w, S::Set1(r[kBandZ][k]), cz[c]);
+        t[c] = S::Select(blend, t_next, t[c]);
+        active[c] = S::AndNot(saturate, active[c]);
+        any_active = any_active || S::Any(active[c]);
+      }
+      if (!any_active) return false;
+    }
+    return true;
+  }
+
+  void Store(const RasterJob& job, int x0, int y) const {
+    RenderOutput& out = *job.out;
     for (int c = 0; c < kChains; ++c) {
-      const V alpha = S::Min(max_alpha, S::Exp(S::Max(p[c], S::Set1(-20.0f))));
-      const M valid = S::And(near[c], S::Ge(alpha, min_alpha));
-      const V t_next = S::Mul(t[c], S::Sub(one, alpha));
-      const M saturate = S::And(valid, S::Lt(t_next, t_min));  // not blended; lane is done
-      const M blend = S::AndNot(saturate, valid);
-      const V w = S::Mul(alpha, t[c]);
-      cr[c] = S::MaskFma(blend, w, S::Set1(r[kBandR][k]), cr[c]);
-      cg[c] = S::MaskFma(blend, w, S::Set1(r[kBandG][k]), cg[c]);
-      cb[c] = S::MaskFma(blend, w, S::Set1(r[kBandB][k]), cb[c]);
-      if constexpr (kDepth) cz[c] = S::MaskFma(blend, w, S::Set1(r[kBandZ][k]), cz[c]);
-      t[c] = S::Select(blend, t_next, t[c]);
-      active[c] = S::AndNot(saturate, active[c]);
-      any_active = any_active || S::Any(active[c]);
-    }
-    if (!any_active) break;
-  }
-  RenderOutput& out = *job.out;
-  for (int c = 0; c < kChains; ++c) {
-    const int yy = y + c / kGroups, xg = x0 + (c % kGroups) * S::kLanes;
-    if (yy >= job.height) continue;
-    alignas(64) float tt[S::kLanes], rr[S::kLanes], gg[S::kLanes], bb[S::kLanes], zz[S::kLanes];
-    S::Store(tt, t[c]);
-    S::Store(rr, cr[c]);
-    S::Store(gg, cg[c]);
-    S::Store(bb, cb[c]);
-    S::Store(zz, cz[c]);
-    for (int l = 0; l < S::kLanes && xg + l < job.width; ++l) {
-      const size_t pix = static_cast<size_t>(yy) * job.width + xg + l;
-      out.rgb[3 * pix] = rr[l] + tt[l] * job.background.x();
-      out.rgb[3 * pix + 1] = gg[l] + tt[l] * job.background.y();
-      out.rgb[3 * pix + 2] = bb[l] + tt[l] * job.background.z();
-      out.alpha[pix] = 1.0f - tt[l];
-      if constexpr (kDepth) out.depth[pix] = zz[l];
+      const int yy = y + c / kGroups, xg = x0 + (c % kGroups) * S::kLanes;
+      if (yy >= job.height) continue;
+      alignas(64) float tt[S::kLanes], rr[S::kLanes], gg[S::kLanes], bb[S::kLanes], zz[S::kLanes];
+      S::Store(tt, t[c]);
+      S::Store(rr, cr[c]);
+      S::Store(gg, cg[c]);
+      S::Store(bb, cb[c]);
+      S::Store(zz, cz[c]);
+      for (int l = 0; l < S::kLanes && xg + l < job.width; ++l) {
+        const size_t pix = static_cast<size_t>(yy) * job.width + xg + l;
+        out.rgb[3 * pix] = rr[l] + tt[l] * job.background.x();
+        out.rgb[3 * pix + 1] = gg[l] + tt[l] * job.background.y();
+        out.rgb[3 * pix + 2] = bb[l] + tt[l] * job.background.z();
+        out.alpha[pix] = 1.0f - tt[l];
+        if constexpr (kDepth) out.depth[pix] = zz[l];
+      }
     }
   }
+};
+
+// Splats per cull → blend step of a band (a multiple of every kernel's lane count).
+inline constexpr int kBandChunk = 64;
+
+// One band: its splats culled and blended chunk by chunk, front to back, until it saturates;
+// the tile list is gathered only as far as some band has needed (`gathered`).
+template <class S, bool kDepth>
+void RasterBand(const RasterJob& job, int tile, RasterScratch& scratch, int n, int& gathered, int x0, int y) {
+  BandBlender<S, kDepth> band(job, x0, y);
+  // Pixel centres of the tile row span [x0 + 0.5, x0 + 15.5]; 0.5 px of margin on each side.
+  const float x_lo = x0, x_hi = x0 + kTileSize;
+  for (int begin = 0; begin < n; begin += kBandChunk) {
+    const int end = std::min(n, begin + kBandChunk);
+    if (end > gathered) {
+      const int upto = std::min(n, std::max(end, 2 * gathered));
+      GatherRange<S>(job, tile, scratch, gathered, upto, n);
+      gathered = upto;
+    }
+    const int m = CullBand<S>(scratch, begin, end, y + 0.5f, x_lo, x_hi);
+    if (!band.Blend(scratch, m)) break;
+  }
+  band.Store(job, x0, y);
 }
 
 template <class S>
 void RasterTileImpl(const RasterJob& job, int tile, RasterScratch& scratch) {
   const int tx = tile % job.lists->tiles_x, ty = tile / job.lists->tiles_x;
   const int x0 = tx * kTileSize, y0 = ty * kTileSize;
-  const int n = GatherTile<S>(job, tile, scratch);
+  const int n = static_cast<int>(job.lists->offsets[tile + 1] - job.lists->offsets[tile]);
   const bool depth = !job.out->depth.empty();
-  // Pixel centres of the tile row span [x0 + 0.5, x0 + 15.5]; 0.5 px of margin on each side.
-  const float x_lo = x0, x_hi = x0 + kTileSize;
+  int gathered = 0;
   for (int row = 0; row < kTileSize; row += S::kRows) {
     const int y = y0 + row;
     if (y >= job.height) break;
-    const int m = CullBand<S>(scratch, n, y + 0.5f, x_lo, x_hi);
     if (depth) {
-      BlendBand<S, true>(job, scratch, m, x0, y);
+      RasterBand<S, true>(job, tile, scratch, n, gathered, x0, y);
     } else {
-      BlendBand<S, false>(job, scratch, m, x0, y);
+      RasterBand<S, false>(job, tile, scratch, n, gathered, x0, y);
     }
   }
 }
