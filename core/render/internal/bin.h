@@ -6,7 +6,7 @@
 // stable sort by (tile, depth) would.
 #pragma once
 
-#include <array>
+#include <cstdint>
 #include <vector>
 
 #include "core/render/internal/splats.h"
@@ -22,21 +22,29 @@ struct SortItem {
   TileRect rect;
 };
 
-// Reusable scratch of BinSplats (sized on first use, then kept).
+// Reusable scratch of RadixSort (sized on first use, then kept).
+struct RadixScratch {
+  std::vector<SortItem> tmp;
+  std::vector<uint32_t> hist[2];  // digit counts per (scattering task, destination slice, digit)
+  std::vector<uint64_t> cursor;   // per (slice, digit) write position
+};
+
+// Reusable scratch of BinSplats.
 struct BinScratch {
-  std::vector<SortItem> items, items_tmp;    // visible splats, sorted front to back
-  std::vector<std::vector<int64_t>> counts;  // per worker, per tile
-  std::vector<std::array<size_t, 256>> digit_counts;  // per worker, per radix digit
+  std::vector<SortItem> items;                 // visible splats, sorted front to back
+  std::vector<std::vector<int64_t>> counts;    // per task, per tile
+  std::vector<int64_t> visible;                // per task: visible splats of its input slice
+  std::vector<uint32_t> key_min, key_max;      // per task
+  RadixScratch radix;
 };
 
 // Builds lists for a tiles_x × tiles_y grid from the splats with a nonempty tile rectangle.
 void BinSplats(const ProjectedSplats& splats, int n, int tiles_x, int tiles_y, ThreadPool& pool,
                BinScratch& scratch, TileLists& lists);
 
-// LSD radix sort by key, stable, 8-bit digits; skips digit passes that all keys share. Each
-// pass is split across the pool: per-worker digit histograms of contiguous slices, then each
-// worker scatters its slice behind the slices before it (which keeps the sort stable).
-void RadixSort(std::vector<SortItem>& items, std::vector<SortItem>& tmp,
-               std::vector<std::array<size_t, 256>>& count, ThreadPool& pool);
+// Stable LSD radix sort by key, for keys below 2^key_bits: ⌈key_bits / 11⌉ passes of 11-bit
+// digits. The array is split into one contiguous slice per pool task; each task scatters its
+// slice behind the slices before it (stable) and counts the next pass's digits as it writes.
+void RadixSort(std::vector<SortItem>& items, int key_bits, ThreadPool& pool, RadixScratch& scratch);
 
 }  // namespace gaia::render_internal

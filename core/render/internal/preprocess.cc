@@ -1,7 +1,10 @@
 #include "core/render/internal/preprocess.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 #include "core/render/sh.h"
@@ -59,6 +62,20 @@ inline float Ceil(float x) { return std::ceil(x); }
 inline F8 Ceil(const F8& x) { return x.ceil(); }
 inline float MaxS(float x, float s) { return std::max(x, s); }
 inline F8 MaxS(const F8& x, float s) { return x.max(s); }
+inline float Floor(float x) { return std::floor(x); }
+inline F8 Floor(const F8& x) { return x.floor(); }
+inline float MinS(float x, float s) { return std::min(x, s); }
+inline F8 MinS(const F8& x, float s) { return x.min(s); }
+inline float Max(float a, float b) { return std::max(a, b); }
+inline F8 Max(const F8& a, const F8& b) { return a.max(b); }
+inline float Min(float a, float b) { return std::min(a, b); }
+inline F8 Min(const F8& a, const F8& b) { return a.min(b); }
+// The reference's (int) truncation of a tile coordinate clamped to [0, limit], kept in float:
+// clamped to [0, limit], ⌊t⌋ and truncation agree.
+inline float TileCoord(float t, int limit) { return MinS(MaxS(Floor(t), 0.0f), static_cast<float>(limit)); }
+inline F8 TileCoord(const F8& t, int limit) { return MinS(MaxS(Floor(t), 0.0f), static_cast<float>(limit)); }
+// A TileCoord value as an int (NaN, from non-finite input, → 0).
+inline int16_t TileIndex(float t) { return t > 0.0f ? static_cast<int16_t>(t) : 0; }
 
 // From the dilated 2D covariance (a, b, c), its determinant and the opacity: the radius, the
 // conic, the α ≥ 1/255 level and extents (splatting.md §1.2 steps 5–6, plus the exact culls).
@@ -66,6 +83,7 @@ template <typename T>
 struct SplatMath {
   T radius, log_o, level, ex, ey, conic_a, conic_b, conic_c, inv_a, det_conic;
 
+  SplatMath() = default;
   SplatMath(const T& a, const T& b, const T& c, const T& det, const T& opacity) {
     const T mid = 0.5f * (a + c);
     radius = Ceil(3.0f * Sqrt(mid + Sqrt(MaxS(mid * mid - det, 0.1f))));
@@ -81,49 +99,36 @@ struct SplatMath {
   }
 };
 
-// Lane l of the 8-lane math, as floats.
-SplatMath<float> Lane(const SplatMath<F8>& m, int l) {
-  SplatMath<float> out(1, 0, 1, 1, 1);
-  for (auto [dst, src] : {std::pair{&out.radius, &m.radius}, {&out.log_o, &m.log_o}, {&out.level, &m.level},
-                          {&out.ex, &m.ex}, {&out.ey, &m.ey}, {&out.conic_a, &m.conic_a},
-                          {&out.conic_b, &m.conic_b}, {&out.conic_c, &m.conic_c}, {&out.inv_a, &m.inv_a},
-                          {&out.det_conic, &m.det_conic}}) {
-    *dst = (*src)[l];
-  }
-  return out;
-}
+// The tile rectangle: the reference one (integer-centre pixel space, (int) truncation), narrowed
+// to the α ≥ 1/255 ellipse's bounding box (half-extents sqrt(L·Σ2D), +1 px).
+template <typename T>
+struct TileBox {
+  T x0, y0, x1, y1;  // TileCoord values
 
-// Culls splat i or writes its tile rectangle, record and depth key.
-void Store(const GaussianCloud& cloud, const FrameConstants& k, int i, float u, float v, float depth,
-           float det, float opacity, const SplatMath<float>& m, const Eigen::Vector3f& dir,
-           ProjectedSplats& out) {
-  if (!(det > 0.0f) || !(opacity >= 1.0f / 255.0f)) {  // α ≤ o < 1/255 everywhere
+  TileBox(const FrameConstants& k, const T& u, const T& v, const SplatMath<T>& m) {
+    const T uc = u - 0.5f, vc = v - 0.5f;
+    constexpr float kInvTile = 1.0f / kTileSize;
+    x0 = Max(TileCoord((uc - m.radius) * kInvTile, k.tiles_x), TileCoord((uc - m.ex - 1.0f) * kInvTile, k.tiles_x));
+    x1 = Min(TileCoord((uc + m.radius + (kTileSize - 1)) * kInvTile, k.tiles_x),
+             TileCoord(Floor((uc + m.ex + 1.0f) * kInvTile) + 1.0f, k.tiles_x));
+    y0 = Max(TileCoord((vc - m.radius) * kInvTile, k.tiles_y), TileCoord((vc - m.ey - 1.0f) * kInvTile, k.tiles_y));
+    y1 = Min(TileCoord((vc + m.radius + (kTileSize - 1)) * kInvTile, k.tiles_y),
+             TileCoord(Floor((vc + m.ey + 1.0f) * kInvTile) + 1.0f, k.tiles_y));
+  }
+};
+
+// Writes splat i's rectangle, record (colour rgb, before the max(c + 0.5, 0)) and depth key, or
+// culls it: behind the near plane, degenerate, o < 1/255 (α ≤ o everywhere) or no tile.
+void Store(int i, bool in_front, float u, float v, float depth, float det,
+           float opacity, const SplatMath<float>& m, float x0, float y0, float x1, float y1,
+           const float rgb[3], ProjectedSplats& out) {
+  if (!in_front || !(det > 0.0f) || !(opacity >= 1.0f / 255.0f) || !(x1 > x0) || !(y1 > y0)) {
     Cull(out, i);
     return;
   }
-  // Reference tile rectangle (integer-centre pixel space, (int) truncation) ...
-  const float uc = u - 0.5f, vc = v - 0.5f;
-  // (int) truncation of a tile coordinate, clamped to [0, limit] (bounded first: no UB on huge u).
-  auto tile = [](float t, int limit) {
-    return std::clamp(static_cast<int>(std::clamp(t, -1.0f, limit + 1.0f)), 0, limit);
-  };
-  int x0 = tile((uc - m.radius) / kTileSize, k.tiles_x);
-  int x1 = tile((uc + m.radius + kTileSize - 1) / kTileSize, k.tiles_x);
-  int y0 = tile((vc - m.radius) / kTileSize, k.tiles_y);
-  int y1 = tile((vc + m.radius + kTileSize - 1) / kTileSize, k.tiles_y);
-  // ... narrowed to the α ≥ 1/255 ellipse's bounding box, half-extents sqrt(L·Σ2D), +1 px.
-  x0 = std::max(x0, tile(std::floor((uc - m.ex - 1.0f) / kTileSize), k.tiles_x));
-  x1 = std::min(x1, tile(std::floor((uc + m.ex + 1.0f) / kTileSize) + 1, k.tiles_x));
-  y0 = std::max(y0, tile(std::floor((vc - m.ey - 1.0f) / kTileSize), k.tiles_y));
-  y1 = std::min(y1, tile(std::floor((vc + m.ey + 1.0f) / kTileSize) + 1, k.tiles_y));
-  if (x1 <= x0 || y1 <= y0) {
-    Cull(out, i);
-    return;
-  }
-  out.rects[i] = {static_cast<int16_t>(x0), static_cast<int16_t>(y0), static_cast<int16_t>(x1),
-                  static_cast<int16_t>(y1)};
-  const Eigen::Vector3f rgb = ShColor(cloud.sh.data() + static_cast<size_t>(i) * k.sh_stride, k.degree, dir);
-  out.records[i] = {u, v, m.conic_a, m.conic_b, m.conic_c, m.level, m.log_o, rgb.x(), rgb.y(), rgb.z(),
+  out.rects[i] = {TileIndex(x0), TileIndex(y0), TileIndex(x1), TileIndex(y1)};
+  out.records[i] = {u, v, m.conic_a, m.conic_b, m.conic_c, m.level, m.log_o,
+                    std::max(rgb[0] + 0.5f, 0.0f), std::max(rgb[1] + 0.5f, 0.0f), std::max(rgb[2] + 0.5f, 0.0f),
                     depth, m.inv_a, m.det_conic, v - m.ey, v + m.ey, 0.0f};
   std::memcpy(&out.depth_keys[i], &depth, sizeof(float));
 }
@@ -153,8 +158,48 @@ void PreprocessOne(const GaussianCloud& cloud, const FrameConstants& k, int i, P
   const float a = cov(0, 0) + 0.3f, b = cov(0, 1), c = cov(1, 1) + 0.3f, det = a * c - b * b;
   float opacity = cloud.opacities[i];
   if (k.antialiased) opacity *= std::sqrt(std::max(0.005f * 0.005f, (cov(0, 0) * cov(1, 1) - b * b) / det));
-  Store(cloud, k, i, k.fx * t.x() * inv_z + k.cx, k.fy * t.y() * inv_z + k.cy, t.z(), det, opacity,
-        SplatMath<float>(a, b, c, det, opacity), (p - k.cam_pos).normalized(), out);
+  const float u = k.fx * t.x() * inv_z + k.cx, v = k.fy * t.y() * inv_z + k.cy;
+  const SplatMath<float> math(a, b, c, det, opacity);
+  const TileBox<float> box(k, u, v, math);
+  const Eigen::Vector3f dir = (p - k.cam_pos).normalized();
+  float basis[16], rgb[3] = {0.0f, 0.0f, 0.0f};
+  ShBasis(dir.x(), dir.y(), dir.z(), k.degree, basis);
+  const float* sh = cloud.sh.data() + static_cast<size_t>(i) * k.sh_stride;
+  for (int j = 0; j < (k.degree + 1) * (k.degree + 1); ++j) {
+    for (int ch = 0; ch < 3; ++ch) rgb[ch] += basis[j] * sh[3 * j + ch];
+  }
+  Store(i, true, u, v, t.z(), det, opacity, math, box.x0, box.y0, box.x1, box.y1, rgb, out);
+}
+
+// In-place 8×8 transpose: afterwards r[j] holds element j of every input row.
+void Transpose8(__m256 r[8]) {
+  __m256 t[8], u[8];
+  for (int k = 0; k < 4; ++k) {
+    t[2 * k] = _mm256_unpacklo_ps(r[2 * k], r[2 * k + 1]);
+    t[2 * k + 1] = _mm256_unpackhi_ps(r[2 * k], r[2 * k + 1]);
+  }
+  for (int k = 0; k < 2; ++k) {
+    u[4 * k] = _mm256_shuffle_ps(t[4 * k], t[4 * k + 2], 0x44);
+    u[4 * k + 1] = _mm256_shuffle_ps(t[4 * k], t[4 * k + 2], 0xEE);
+    u[4 * k + 2] = _mm256_shuffle_ps(t[4 * k + 1], t[4 * k + 3], 0x44);
+    u[4 * k + 3] = _mm256_shuffle_ps(t[4 * k + 1], t[4 * k + 3], 0xEE);
+  }
+  for (int k = 0; k < 4; ++k) {
+    r[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
+    r[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
+  }
+}
+
+// The 16 record fields of eight splats (field-major lanes) as eight 64-byte records. Culled
+// lanes get records too: only splats in a tile list are ever read.
+void StoreRecords(const F8 fields[16], SplatRecord* records) {
+  static_assert(offsetof(SplatRecord, u) == 0 && offsetof(SplatRecord, pad) == 15 * sizeof(float));
+  for (int half = 0; half < 2; ++half) {
+    __m256 r[8];
+    for (int f = 0; f < 8; ++f) r[f] = _mm256_loadu_ps(fields[8 * half + f].data());
+    Transpose8(r);
+    for (int l = 0; l < 8; ++l) _mm256_store_ps(reinterpret_cast<float*>(&records[l]) + 8 * half, r[l]);
+  }
 }
 
 // Lane l of a strided array: base[l·stride + component].
@@ -208,13 +253,25 @@ void PreprocessEight(const GaussianCloud& cloud, const FrameConstants& k, int i0
   const F8 dx = px - k.cam_pos.x(), dy = py - k.cam_pos.y(), dz = pz - k.cam_pos.z();
   const F8 inv_len = (dx * dx + dy * dy + dz * dz).rsqrt();
   const SplatMath<F8> math(a, cov01, c, det, opacity);
+  const TileBox<F8> box(k, u, v, math);
+  F8 basis[16];
+  ShBasis<F8>(dx * inv_len, dy * inv_len, dz * inv_len, k.degree, basis);
+  const float* sh = cloud.sh.data() + static_cast<size_t>(i0) * k.sh_stride;
+  F8 rgb[3] = {F8::Zero(), F8::Zero(), F8::Zero()};
+  for (int j = 0; j < (k.degree + 1) * (k.degree + 1); ++j) {
+    for (int ch = 0; ch < 3; ++ch) rgb[ch] += basis[j] * Lanes(sh, k.sh_stride, 3 * j + ch);
+  }
+  const F8 fields[16] = {u, v, math.conic_a, math.conic_b, math.conic_c, math.level, math.log_o,
+                         (rgb[0] + 0.5f).max(0.0f), (rgb[1] + 0.5f).max(0.0f), (rgb[2] + 0.5f).max(0.0f),
+                         tz, math.inv_a, math.det_conic, v - math.ey, v + math.ey, F8::Zero()};
+  StoreRecords(fields, &out.records[i0]);
+  std::memcpy(&out.depth_keys[i0], tz.data(), 8 * sizeof(float));
+  const auto visible = (tz > 0.2f) && (det > 0.0f) && (opacity >= 1.0f / 255.0f) && (box.x1 > box.x0) &&
+                       (box.y1 > box.y0);
   for (int l = 0; l < 8; ++l) {
-    if (tz[l] <= 0.2f) {
-      Cull(out, i0 + l);
-      continue;
-    }
-    Store(cloud, k, i0 + l, u[l], v[l], tz[l], det[l], opacity[l], Lane(math, l),
-          Eigen::Vector3f(dx[l], dy[l], dz[l]) * inv_len[l], out);
+    out.rects[i0 + l] = visible[l] ? TileRect{TileIndex(box.x0[l]), TileIndex(box.y0[l]), TileIndex(box.x1[l]),
+                                              TileIndex(box.y1[l])}
+                                   : TileRect();
   }
 }
 
