@@ -4,8 +4,11 @@
 // instantiated per instruction set.
 #pragma once
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "core/render/internal/raster.h"
 
@@ -24,35 +27,63 @@ typename S::V Exp2Fraction(const typename S::V& f) {
   return p;
 }
 
-// Tile gather layout (RasterScratch::tile.f[...]).
+// Tile gather layout (RasterScratch::tile.f[...]): the record's fields in record order.
 enum TileField { kU, kV, kA, kB, kC, kLevel, kLogO, kR, kG, kBl, kZ, kInvA, kDet, kYLo, kYHi, kNumTileFields };
+static_assert(offsetof(SplatRecord, conic_a) == kA * sizeof(float) && offsetof(SplatRecord, level) == kLevel * sizeof(float) &&
+              offsetof(SplatRecord, r) == kR * sizeof(float) && offsetof(SplatRecord, depth) == kZ * sizeof(float) &&
+              offsetof(SplatRecord, det) == kDet * sizeof(float) && offsetof(SplatRecord, y_hi) == kYHi * sizeof(float));
 
-// Gathers entries [begin, end) of the tile's list of n splats into the tile SoA; once the whole
-// list is in, pads it to whole vectors with splats that cull themselves (empty extent, level −1).
+// In-place 8×8 transpose: afterwards r[j] holds element j of every input row. (A template so
+// each kernel's translation unit instantiates its own copy under its own target options.)
+template <class S>
+void Transpose8(__m256 r[8]) {
+  __m256 t[8], u[8];
+  for (int k = 0; k < 4; ++k) {
+    t[2 * k] = _mm256_unpacklo_ps(r[2 * k], r[2 * k + 1]);
+    t[2 * k + 1] = _mm256_unpackhi_ps(r[2 * k], r[2 * k + 1]);
+  }
+  for (int k = 0; k < 2; ++k) {
+    u[4 * k] = _mm256_shuffle_ps(t[4 * k], t[4 * k + 2], 0x44);
+    u[4 * k + 1] = _mm256_shuffle_ps(t[4 * k], t[4 * k + 2], 0xEE);
+    u[4 * k + 2] = _mm256_shuffle_ps(t[4 * k + 1], t[4 * k + 3], 0x44);
+    u[4 * k + 3] = _mm256_shuffle_ps(t[4 * k + 1], t[4 * k + 3], 0xEE);
+  }
+  for (int k = 0; k < 4; ++k) {
+    r[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
+    r[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
+  }
+}
+
+// Gathers entries [begin, end) of the tile's list of n splats into the tile SoA (the tile fields
+// are the record's first 15 floats, in order: eight records at a time by two 8×8 transposes);
+// once the whole list is in, pads it to whole vectors with splats that cull themselves (empty
+// extent, level −1).
 template <class S>
 void GatherRange(const RasterJob& job, int tile, RasterScratch& scratch, int begin, int end, int n) {
+  static_assert(kNumTileFields == 15 && sizeof(SplatRecord) == 16 * sizeof(float));
   auto& t = scratch.tile.f;
   const int32_t* entries = job.lists->entries.data() + job.lists->offsets[tile];
   const SplatRecord* records = job.splats->records.data();
   constexpr int kPrefetchAhead = 24;  // records are scattered in memory: hide the misses
-  for (int k = begin; k < end; ++k) {
+  auto prefetch = [&](int k) {
     if (k + kPrefetchAhead < n) __builtin_prefetch(&records[entries[k + kPrefetchAhead]]);
-    const SplatRecord& rec = records[entries[k]];
-    t[kU][k] = rec.u;
-    t[kV][k] = rec.v;
-    t[kA][k] = rec.conic_a;
-    t[kB][k] = rec.conic_b;
-    t[kC][k] = rec.conic_c;
-    t[kLevel][k] = rec.level;
-    t[kLogO][k] = rec.log_opacity;
-    t[kR][k] = rec.r;
-    t[kG][k] = rec.g;
-    t[kBl][k] = rec.b;
-    t[kZ][k] = rec.depth;
-    t[kInvA][k] = rec.inv_a;
-    t[kDet][k] = rec.det;
-    t[kYLo][k] = rec.y_lo;
-    t[kYHi][k] = rec.y_hi;
+  };
+  int k = begin;
+  for (; k + 8 <= end; k += 8) {
+    for (int l = 0; l < 8; ++l) prefetch(k + l);
+    for (int half = 0; half < 2; ++half) {
+      __m256 r[8];
+      for (int l = 0; l < 8; ++l) {
+        r[l] = _mm256_load_ps(reinterpret_cast<const float*>(&records[entries[k + l]]) + 8 * half);
+      }
+      Transpose8<S>(r);
+      for (int f = 0; f < 8 && 8 * half + f < kNumTileFields; ++f) _mm256_storeu_ps(&t[8 * half + f][k], r[f]);
+    }
+  }
+  for (; k < end; ++k) {
+    prefetch(k);
+    const float* rec = reinterpret_cast<const float*>(&records[entries[k]]);
+    for (int f = 0; f < kNumTileFields; ++f) t[f][k] = rec[f];
   }
   if (end < n) return;
   for (int k = n; k < n + S::kLanes; ++k) {
