@@ -10,7 +10,8 @@ target_link_libraries(gaia_server_lib PUBLIC gaia_core gaia_proto OpenSSL::Crypt
                       PRIVATE gaia_warnings)
 
 add_executable(gaia-server server_main.cc)
-target_link_libraries(gaia-server PRIVATE gaia_server_lib gRPC::grpc++_reflection absl::flags absl::flags_parse
+add_subdirectory(http)
+target_link_libraries(gaia-server PRIVATE gaia_server_lib gaia_viewer_lib gRPC::grpc++_reflection absl::flags absl::flags_parse
                       absl::flags_usage gaia_warnings)
 
 # gaia-healthcheck: a small probe without core/ (Docker HEALTHCHECK, compose, tests).

@@ -3,9 +3,10 @@
 //   gaia-server [--port 50051] [--threads N] [--cache-mb MB] [--head-model procedural|FILE.npz]
 //               [--generator procedural] [--weights FILE] [--max-streams N] [--max-resolution R]
 //               [--data-dir DIR] [--uv-resolution T] [--host ADDR] [--metrics-port P]
-//               [--tls-cert FILE --tls-key FILE] [--auth-tokens FILE]
+//               [--tls-cert FILE --tls-key FILE] [--auth-tokens FILE] [--http-port P]
 //
-// Prints "gaia-server listening on HOST:PORT" once serving (--port 0 picks a free port).
+// Prints "gaia-server listening on HOST:PORT" once serving (--port 0 picks a free port), then,
+// with --http-port, "gaia-server viewer on http://HOST:P" (docs/viewer.md).
 // SIGTERM/SIGINT: health NOT_SERVING, refuse new work, let open streams finish with an in-band
 // status, shut down, exit 0.
 #include <csignal>
@@ -23,6 +24,7 @@
 #include "absl/strings/str_format.h"
 #include "core/io/file_bytes.h"
 #include "server/avatar_service.h"
+#include "server/http/viewer_server.h"
 #include "server/token_auth.h"
 #include "tools/dashed_flags.h"
 
@@ -41,6 +43,7 @@ ABSL_FLAG(int, metrics_port, -1, "Prometheus /metrics port on --host (0 = any fr
 ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS (with --tls-key)");
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
 ABSL_FLAG(std::string, auth_tokens, "", "file of accepted bearer tokens, one per line (needs TLS or a loopback --host)");
+ABSL_FLAG(int, http_port, -1, "browser viewer port on --host (0 = any free port, -1 = off; docs/viewer.md)");
 ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (Gaussians per identity ≈ 0.93·T²)");
 
 namespace gaia {
@@ -61,6 +64,7 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   o.data_dir = absl::GetFlag(FLAGS_data_dir);
   o.uv_resolution = absl::GetFlag(FLAGS_uv_resolution);
   o.metrics_port = absl::GetFlag(FLAGS_metrics_port);
+  o.http_port = absl::GetFlag(FLAGS_http_port);
   o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
   o.tls_key = absl::GetFlag(FLAGS_tls_key);
   o.auth_tokens = absl::GetFlag(FLAGS_auth_tokens);
@@ -69,6 +73,12 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   if (o.tls_cert.empty() != o.tls_key.empty()) return bad("--tls-cert and --tls-key: give both or neither");
   if (o.metrics_port < -1 || o.metrics_port > 65535) {
     return bad(absl::StrFormat("--metrics-port: %d, must be in [-1, 65535]", o.metrics_port));
+  }
+  if (o.http_port < -1 || o.http_port > 65535) {
+    return bad(absl::StrFormat("--http-port: %d, must be in [-1, 65535]", o.http_port));
+  }
+  if (o.http_port >= 0 && !o.auth_tokens.empty()) {
+    return bad("--http-port: the viewer has no authentication; it cannot be combined with --auth-tokens");
   }
   if (o.threads < 0 || o.threads > 256) return bad(absl::StrFormat("--threads: %d, must be in [0, 256]", o.threads));
   if (cache_mb < 0 || cache_mb > (1 << 20)) return bad(absl::StrFormat("--cache-mb: %d, must be in [0, 1048576]", cache_mb));
@@ -161,6 +171,19 @@ int Serve(const ServerOptions& options) {
               options.host.c_str(), port, options.host.c_str(), metrics_port, (*runtime)->rig().size(),
               (*runtime)->registry().size());
   std::fflush(stdout);
+  std::unique_ptr<ViewerServer> viewer;
+  if (options.http_port >= 0) {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(options.max_message_bytes);
+    auto started = ViewerServer::Start(**runtime, server->InProcessChannel(args), options.host, options.http_port);
+    if (!started.ok()) {
+      std::fprintf(stderr, "gaia-server: %s\n", std::string(started.status().message()).c_str());
+      return 2;
+    }
+    viewer = *std::move(started);
+    std::printf("gaia-server viewer on http://%s:%d\n", options.host.c_str(), viewer->port());
+    std::fflush(stdout);
+  }
 
   int signal = 0;
   sigwait(&signals, &signal);

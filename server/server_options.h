@@ -20,6 +20,7 @@ struct ServerOptions {
   std::string data_dir;              // identity registry; empty = in memory
   int uv_resolution = 256;
   int metrics_port = -1;
+  int http_port = -1;                // browser viewer (docs/viewer.md); 0 = any free port, −1 = off
   std::string tls_cert, tls_key;     // TLS when both are set
   std::string auth_tokens;           // file of bearer tokens; empty = no authentication             // Prometheus /metrics; 0 = any free port, −1 = off
   int max_message_bytes = 4 << 20;   // no response message is larger

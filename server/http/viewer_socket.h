@@ -1,0 +1,80 @@
+// File: viewer_socket.h
+//
+// ViewerSocket: one viewer page's WebSocket (docs/viewer.md). Text messages from the page are
+// ViewerRequests in JSON (viewer.proto), parsed into the gaia.v1 messages themselves:
+//
+//   config           (re)starts the page's Animate stream (AnimateBridge) with this StreamConfig;
+//                    its errors (unknown identity, resolution over --max-resolution, --max-streams)
+//                    come back from the service as `error` events.
+//   frame            FlameFrame, validated here with the service's own ParamsFromFrame /
+//                    CameraFromProto (a bad one is an `error` event naming the field, and the
+//                    stream goes on), then forwarded latest-wins.
+//   create_identity  CreateIdentity on the service (content-addressed id) → `identity` event.
+//
+// The server sends ViewerEvents as text and, after each `frame` event, the image as one binary
+// message. Frames waiting to be sent are replaced by newer ones (latest-wins on the way out too).
+// Malformed JSON, binary messages and text over kMaxViewerRequestBytes are `error` events; a
+// message over 16 × that closes the socket (1009, message too big).
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+
+#include "server/http/animate_bridge.h"
+#include "server/http/viewer_context.h"
+#include "viewer.pb.h"
+
+namespace gaia {
+
+class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
+ public:
+  ViewerSocket(boost::beast::tcp_stream stream, ViewerContext& context);
+  ~ViewerSocket();
+
+  // Completes the WebSocket handshake of `upgrade`, then serves the page.
+  void Accept(const boost::beast::http::request<boost::beast::http::string_body>& upgrade);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Outgoing {
+    std::string text;
+    std::string image;  // frames: the binary message after `text`
+  };
+
+  void Read();
+  void OnRead(boost::beast::error_code ec);
+  void Handle(const std::string& text);
+  void StartStream(const v1::StreamConfig& config);
+  void ForwardFrame(const v1::FlameFrame& frame);
+  void CreateIdentity(const v1::IdentitySpec& spec);
+
+  // A function, callable from gRPC's threads after the socket is gone, that runs `fn` on the io
+  // thread if the socket still exists.
+  std::function<void(std::function<void(ViewerSocket&)>)> Poster();
+  void OnStreamDone(uint64_t generation, const grpc::Status& status);
+  void SendEvent(const viewer::ViewerEvent& event);
+  void SendError(int code, const std::string& message);
+  void SendFrame(const v1::Frame& frame);
+  void Write();
+  void OnWrite(boost::beast::error_code ec);
+
+  boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
+  ViewerContext& context_;
+  boost::beast::flat_buffer buffer_;
+  std::deque<Outgoing> outbox_;
+  Outgoing writing_;
+  bool write_in_flight_ = false, writing_image_ = false, closed_ = false;
+  std::shared_ptr<AnimateBridge> bridge_;
+  uint64_t generation_ = 0;  // of bridge_; events of older streams are ignored
+  int expr_dim_ = 0, width_ = 0, height_ = 0;
+  std::map<uint64_t, Clock::time_point> received_;  // frame sequence → its receipt
+};
+
+}  // namespace gaia

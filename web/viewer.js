@@ -1,0 +1,263 @@
+// GAIA viewer page (docs/viewer.md): one WebSocket to gaia-server; sends ViewerRequest JSON
+// (viewer.proto), draws the JPEG/PNG frames that come back and measures interaction latency:
+// from a control's input event to the first displayed frame whose parameters include it.
+'use strict';
+
+const $ = (id) => document.getElementById(id);
+const kExprSliders = 10, kShapeSliders = 5, kLatencySamples = 200;
+
+const state = {
+  expr: new Array(kExprSliders).fill(0), shape: new Array(kShapeSliders).fill(0),
+  jaw: 0, eyelids: 0, gazeYaw: 0, gazePitch: 0,
+  headPitch: 0, headYaw: 0, headRoll: 0, tx: 0, ty: 0, tz: 0,
+  camera: { yaw: 0, pitch: 0, radius: 1 },
+};
+const viewer = {               // read by the browser test (tests/viewer/browser/viewer_test.js)
+  model: null, identityId: '', streaming: false, framesDisplayed: 0, lastSequence: -1, lastSent: 0,
+  latencies: [], errors: [], fps: 0,
+};
+window.gaiaViewer = viewer;
+
+let socket = null, sequence = 0, pendingInfo = null, pendingInput = null, demo = null, demoStart = 0;
+const frameTimes = [];
+const canvas = $('view'), context2d = canvas.getContext('2d');
+
+// ---- controls -------------------------------------------------------------------------------
+
+function addSlider(parent, id, label, min, max, value, onInput) {
+  const l = document.createElement('label');
+  l.htmlFor = id;
+  l.textContent = label;
+  l.title = label;
+  const input = Object.assign(document.createElement('input'), { type: 'range', id, min, max, step: (max - min) / 200, value });
+  const out = document.createElement('output');
+  out.textContent = Number(value).toFixed(2);
+  input.addEventListener('input', () => {
+    out.textContent = Number(input.value).toFixed(2);
+    onInput(Number(input.value));
+  });
+  parent.append(l, input, out);
+}
+
+function buildControls(model) {
+  const names = model.expr_names || [];
+  for (let i = 0; i < kExprSliders; ++i) {
+    addSlider($('expr'), `expr-${i}`, `ψ${i} ${names[i] || ''}`, -3, 3, 0, (v) => { state.expr[i] = v; changed(); });
+  }
+  const face = $('face');
+  addSlider(face, 'jaw', 'jaw open', 0, 0.5, 0, (v) => { state.jaw = v; changed(); });
+  addSlider(face, 'eyelids', 'eyelids', 0, 1, 0, (v) => { state.eyelids = v; changed(); });
+  addSlider(face, 'gaze-yaw', 'gaze yaw', -0.5, 0.5, 0, (v) => { state.gazeYaw = v; changed(); });
+  addSlider(face, 'gaze-pitch', 'gaze pitch', -0.4, 0.4, 0, (v) => { state.gazePitch = v; changed(); });
+  const pose = $('pose');
+  addSlider(pose, 'head-pitch', 'head pitch', -0.6, 0.6, 0, (v) => { state.headPitch = v; changed(); });
+  addSlider(pose, 'head-yaw', 'head yaw', -0.8, 0.8, 0, (v) => { state.headYaw = v; changed(); });
+  addSlider(pose, 'head-roll', 'head roll', -0.5, 0.5, 0, (v) => { state.headRoll = v; changed(); });
+  addSlider(pose, 'tx', 'translation x', -0.05, 0.05, 0, (v) => { state.tx = v; changed(); });
+  addSlider(pose, 'ty', 'translation y', -0.05, 0.05, 0, (v) => { state.ty = v; changed(); });
+  addSlider(pose, 'tz', 'translation z', -0.05, 0.05, 0, (v) => { state.tz = v; changed(); });
+  const shapeNames = model.shape_names || [];
+  for (let i = 0; i < kShapeSliders; ++i) {
+    addSlider($('shape'), `shape-${i}`, `β${i} ${shapeNames[i] || ''}`, -2, 2, 0, (v) => { state.shape[i] = v; });
+  }
+  const max = model.info.max_resolution || 2048;
+  for (const r of [128, 256, 384, 512, 768, 1024].filter((r) => r <= max)) {
+    $('resolution').add(new Option(`${r} × ${r}`, r, r === 384, r === 384));
+  }
+}
+
+function orbit() {
+  let drag = null;
+  canvas.addEventListener('pointerdown', (e) => { drag = { x: e.clientX, y: e.clientY }; canvas.setPointerCapture(e.pointerId); });
+  canvas.addEventListener('pointerup', () => { drag = null; });
+  canvas.addEventListener('pointermove', (e) => {
+    if (!drag) return;
+    state.camera.yaw = Math.max(-3, Math.min(3, state.camera.yaw - (e.clientX - drag.x) * 0.01));
+    state.camera.pitch = Math.max(-1.2, Math.min(1.2, state.camera.pitch + (e.clientY - drag.y) * 0.01));
+    drag = { x: e.clientX, y: e.clientY };
+    changed();
+  });
+  canvas.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    state.camera.radius = Math.max(0.4, Math.min(4, state.camera.radius * Math.exp(e.deltaY * 0.001)));
+    changed();
+  }, { passive: false });
+  canvas.addEventListener('dblclick', () => { state.camera = { yaw: 0, pitch: 0, radius: 1 }; changed(); });
+}
+
+// ---- messages -------------------------------------------------------------------------------
+
+function send(request) { if (socket && socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify(request)); }
+
+function currentFrame() {
+  let frame;
+  if (demo) {
+    const track = demo.frames;
+    frame = { ...track[Math.floor((performance.now() - demoStart) / 1000 * demo.fps) % track.length] };
+    frame.expr = (frame.expr || []).slice(0, viewer.model.info.expr_dim);
+  } else {
+    const gaze = [state.gazePitch, state.gazeYaw, 0];
+    frame = {
+      expr: state.expr, jaw_pose: [state.jaw, 0, 0], eyelids: [state.eyelids, state.eyelids],
+      eyes_pose: [...gaze, ...gaze], rotation: [state.headPitch, state.headYaw, state.headRoll],
+      translation: [state.tx, state.ty, state.tz],
+    };
+  }
+  frame.camera = { orbit: state.camera };
+  return frame;
+}
+
+function sendFrame() {
+  if (!viewer.streaming) return;
+  const frame = currentFrame();
+  frame.sequence = ++sequence;
+  viewer.lastSent = sequence;
+  send({ frame });
+}
+
+// A control moved: send now (the server keeps only the newest), time it until displayed.
+function changed() {
+  if (!pendingInput) pendingInput = { t0: performance.now(), sequence: sequence + 1 };
+  sendFrame();
+}
+
+function startStream() {
+  viewer.streaming = false;
+  const size = Number($('resolution').value);
+  send({ config: { identity_id: viewer.identityId, policy: 'LATEST', camera: { orbit: state.camera },
+                   output: { format: $('format').value, width: size, height: size } } });
+}
+
+function createIdentity() {
+  setStatus('creating identity…');
+  send({ create_identity: { seed: String($('seed').value || 0), shape: state.shape } });
+}
+
+function onEvent(event) {
+  if (event.model) {
+    viewer.model = event.model;
+    buildControls(event.model);
+    createIdentity();
+  } else if (event.identity) {
+    viewer.identityId = event.identity.id;
+    $('identity').textContent = event.identity.id.slice(0, 16) + '…';
+    $('identity').title = event.identity.id;
+    startStream();
+  } else if (event.config) {
+    viewer.streaming = true;
+    setStatus(`streaming ${event.config.output.width}×${event.config.output.height} ${event.config.output.format}, ` +
+              `${viewer.model.info.gaussians} Gaussians`);
+    sendFrame();
+  } else if (event.frame) {
+    pendingInfo = event.frame;
+  } else if (event.error) {
+    viewer.errors.push(event.error.message);
+    setStatus(`error: ${event.error.message}`, true);
+  }
+}
+
+async function onImage(buffer) {
+  const info = pendingInfo;
+  pendingInfo = null;
+  if (!info) return;
+  const type = info.format === 'PNG' ? 'image/png' : 'image/jpeg';
+  const bitmap = await createImageBitmap(new Blob([buffer], { type }));
+  if (canvas.width !== bitmap.width) { canvas.width = bitmap.width; canvas.height = bitmap.height; }
+  context2d.drawImage(bitmap, 0, 0);
+  bitmap.close();
+  displayed(info);
+}
+
+function displayed(info) {
+  const now = performance.now();
+  viewer.framesDisplayed++;
+  viewer.lastSequence = Number(info.sequence);
+  if (pendingInput && Number(info.sequence) >= pendingInput.sequence) {
+    viewer.latencies.push(now - pendingInput.t0);
+    if (viewer.latencies.length > kLatencySamples) viewer.latencies.shift();
+    pendingInput = null;
+  }
+  frameTimes.push(now);
+  const t = info.timings || {};
+  $('render').textContent = (t.render_ms || 0).toFixed(1);
+  $('size').textContent = `${(Number(info.bytes) / 1024).toFixed(0)} KiB`;
+  showStats();
+  if ($('live').checked || demo) sendFrame();
+}
+
+function percentile(values, p) {
+  if (!values.length) return NaN;
+  const sorted = [...values].sort((a, b) => a - b);
+  return sorted[Math.min(sorted.length - 1, Math.floor(p * sorted.length))];
+}
+
+function showStats() {
+  const now = performance.now();
+  while (frameTimes.length && now - frameTimes[0] > 1000) frameTimes.shift();
+  viewer.fps = frameTimes.length;
+  $('fps').textContent = String(viewer.fps);
+  const l = viewer.latencies;
+  $('latency').textContent = l.length ? `${percentile(l, 0.5).toFixed(0)} / ${percentile(l, 0.95).toFixed(0)}` : '–';
+}
+
+function setStatus(text, error = false) {
+  $('status').textContent = text;
+  $('status').classList.toggle('error', error);
+}
+
+// ---- buttons --------------------------------------------------------------------------------
+
+async function togglePlay() {
+  if (demo) {
+    demo = null;
+    $('play').textContent = '▶ Play demo track';
+    $('play').classList.remove('on');
+    return;
+  }
+  const response = await fetch('/api/demo_track');
+  demo = await response.json();
+  demoStart = performance.now();
+  $('play').textContent = '■ Stop demo';
+  $('play').classList.add('on');
+  sendFrame();
+}
+
+async function downloadPly() {
+  const frame = currentFrame();
+  delete frame.camera;
+  const response = await fetch('/api/avatar.ply', { method: 'POST', body: JSON.stringify({ identity_id: viewer.identityId, frame }) });
+  if (!response.ok) return setStatus(`error: ${await response.text()}`, true);
+  const link = Object.assign(document.createElement('a'), {
+    href: URL.createObjectURL(await response.blob()), download: `gaia-${viewer.identityId.slice(0, 12)}.ply`,
+  });
+  link.click();
+  URL.revokeObjectURL(link.href);
+}
+
+function reset() {
+  for (const input of document.querySelectorAll('.sliders input[type=range]')) {
+    if (input.id.startsWith('shape-')) continue;
+    input.value = 0;
+    input.dispatchEvent(new Event('input'));
+  }
+  state.camera = { yaw: 0, pitch: 0, radius: 1 };
+  changed();
+}
+
+function connect() {
+  socket = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
+  socket.binaryType = 'arraybuffer';
+  socket.onmessage = (m) => (typeof m.data === 'string' ? onEvent(JSON.parse(m.data)) : onImage(m.data));
+  socket.onclose = (e) => { viewer.streaming = false; setStatus(`disconnected (${e.code}${e.reason ? ' ' + e.reason : ''})`, true); };
+}
+
+$('create').addEventListener('click', createIdentity);
+$('resolution').addEventListener('change', startStream);
+$('format').addEventListener('change', startStream);
+$('live').addEventListener('change', sendFrame);
+$('play').addEventListener('click', togglePlay);
+$('download').addEventListener('click', downloadPly);
+$('reset').addEventListener('click', reset);
+setInterval(showStats, 250);
+orbit();
+connect();
