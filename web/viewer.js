@@ -14,7 +14,7 @@ const state = {
 };
 const viewer = {               // read by the browser test (tests/viewer/browser/viewer_test.js)
   model: null, identityId: '', streaming: false, framesDisplayed: 0, lastSequence: -1, lastSent: 0,
-  latencies: [], errors: [], fps: 0,
+  latencies: [], serverMs: [], errors: [], fps: 0, lastFormat: '',
 };
 window.gaiaViewer = viewer;
 
@@ -172,9 +172,11 @@ function displayed(info) {
   const now = performance.now();
   viewer.framesDisplayed++;
   viewer.lastSequence = Number(info.sequence);
+  viewer.lastFormat = info.format;
   if (pendingInput && Number(info.sequence) >= pendingInput.sequence) {
     viewer.latencies.push(now - pendingInput.t0);
-    if (viewer.latencies.length > kLatencySamples) viewer.latencies.shift();
+    viewer.serverMs.push(info.server_ms || 0);
+    if (viewer.latencies.length > kLatencySamples) { viewer.latencies.shift(); viewer.serverMs.shift(); }
     pendingInput = null;
   }
   frameTimes.push(now);

@@ -1,0 +1,182 @@
+// The viewer page in a real browser (headless Debian chromium via playwright-core), run by
+// tests/viewer/viewer_browser_test.cc:
+//
+//   node viewer_test.js --url http://127.0.0.1:P/ --screenshot OUT.png --profile DIR [--samples N]
+//                       [--resolution R] [--continuous 1|0]
+//
+// Asserts: the page loads and streams; moving a slider changes the displayed image; the FPS
+// readout is live and > 0; no page errors. Measures interaction latency (slider input event →
+// first displayed frame that reflects it) over N slider moves at R² (default: the page's 384²),
+// with continuous streaming on (default) or off, and prints "latency_ms median=… p95=…
+// samples=N resolution=R …" and the server's share (socket receipt → frame sent) as
+// "server_ms median=… p95=…"; writes the screenshot; prints
+// "viewer_test: ok" last. Exits 1 naming the failed check.
+'use strict';
+
+const { chromium } = require('playwright-core');
+
+function option(name, fallback) {
+  const i = process.argv.indexOf(`--${name}`);
+  if (i >= 0 && i + 1 < process.argv.length) return process.argv[i + 1];
+  if (fallback === undefined) throw new Error(`missing --${name}`);
+  return fallback;
+}
+
+function check(ok, what) {
+  if (!ok) throw new Error(`check failed: ${what}`);
+  console.log(`ok: ${what}`);
+}
+
+const percentile = (sorted, p) => sorted[Math.min(sorted.length - 1, Math.floor(p * sorted.length))];
+
+// SHA-256 of the canvas pixels, as hex.
+function canvasDigest(page) {
+  return page.evaluate(async () => {
+    const c = document.getElementById('view');
+    const pixels = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    const digest = await crypto.subtle.digest('SHA-256', pixels);
+    return [...new Uint8Array(digest)].map((b) => b.toString(16).padStart(2, '0')).join('');
+  });
+}
+
+// Turns the page's continuous streaming on or off.
+async function setContinuous(page, on) {
+  await page.evaluate((v) => {
+    const live = document.getElementById('live');
+    live.checked = v;
+    live.dispatchEvent(new Event('change'));
+  }, on);
+}
+
+// Waits until the newest frame the page sent is on the canvas.
+async function settled(page) {
+  await page.waitForFunction(() => window.gaiaViewer.lastSequence >= window.gaiaViewer.lastSent, null, { polling: 'raf' });
+}
+
+// Waits until a frame newer than the one displayed now is on the canvas.
+async function nextFrame(page) {
+  const shown = await page.evaluate(() => window.gaiaViewer.framesDisplayed);
+  await page.waitForFunction((n) => window.gaiaViewer.framesDisplayed > n, shown, { polling: 'raf' });
+}
+
+// Drags the range input `selector` from its left end to `fraction` of its width with the mouse.
+async function dragSlider(page, selector, fraction) {
+  const box = await page.locator(selector).boundingBox();
+  const y = box.y + box.height / 2;
+  await page.mouse.move(box.x + 1, y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * fraction, y, { steps: 8 });
+  await page.mouse.up();
+}
+
+// Sets a slider through its input event (what a drag does) and waits for the latency sample.
+async function timedMove(page, id, value) {
+  const samples = await page.evaluate(() => window.gaiaViewer.latencies.length);
+  await page.evaluate(([sliderId, v]) => {
+    const input = document.getElementById(sliderId);
+    input.value = v;
+    input.dispatchEvent(new Event('input'));
+  }, [id, value]);
+  await page.waitForFunction((n) => window.gaiaViewer.latencies.length > n, samples, { polling: 'raf' });
+}
+
+async function main() {
+  const url = option('url'), screenshot = option('screenshot'), profile = option('profile');
+  const samples = Number(option('samples', '40'));
+  const wantedResolution = option('resolution', '');
+  const continuous = option('continuous', '1') === '1';
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+           '--disable-component-update', '--disable-sync'],
+    viewport: { width: 1280, height: 820 },
+  });
+  try {
+    const page = context.pages()[0] || await context.newPage();
+    page.setDefaultTimeout(0);  // no wall-clock limits: ctest's own timeout is the backstop
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+
+    await page.goto(url);
+    check(await page.title() === 'GAIA viewer', 'page loaded (title "GAIA viewer")');
+    await page.waitForFunction(() => window.gaiaViewer.framesDisplayed >= 3, null, { polling: 'raf' });
+    check(true, 'frames stream onto the canvas');
+    if (wantedResolution) {
+      await page.selectOption('#resolution', wantedResolution);
+      await page.waitForFunction((r) => document.getElementById('view').width === r, Number(wantedResolution),
+                                 { polling: 'raf' });
+    }
+    const resolution = await page.evaluate(() => document.getElementById('view').width);
+
+    // Move the jaw slider with the mouse; the canvas must show a different image.
+    await setContinuous(page, false);
+    await settled(page);
+    const before = await canvasDigest(page);
+    const movedAt = await page.evaluate(() => window.gaiaViewer.latencies.length);
+    await dragSlider(page, '#jaw', 0.95);
+    const jaw = Number(await page.locator('#jaw').inputValue());
+    check(jaw > 0.3, `jaw slider moved to ${jaw.toFixed(3)}`);
+    await page.waitForFunction((n) => window.gaiaViewer.latencies.length > n, movedAt, { polling: 'raf' });
+    await settled(page);
+    const after = await canvasDigest(page);
+    check(after !== before, 'the displayed image changed after the slider moved');
+
+    // The FPS readout: > 0 and live (continuous streaming on).
+    await setContinuous(page, true);
+    await page.waitForFunction(() => Number(document.getElementById('fps').textContent) > 0, null, { polling: 'raf' });
+    const fps1 = Number(await page.locator('#fps').textContent());
+    const shown = await page.evaluate(() => window.gaiaViewer.framesDisplayed);
+    await page.waitForFunction((n) => window.gaiaViewer.framesDisplayed >= n + 5, shown, { polling: 'raf' });
+    check(fps1 > 0, `FPS readout is ${fps1} > 0`);
+    check(true, 'FPS readout is live (5 more frames displayed while it reads > 0)');
+
+    // Interaction latency over `samples` slider moves.
+    await setContinuous(page, continuous);
+    await page.evaluate(() => { window.gaiaViewer.latencies.length = 0; window.gaiaViewer.serverMs.length = 0; });
+    for (let i = 0; i < samples; ++i) await timedMove(page, 'expr-1', i % 2 ? 2.5 : -1.5);
+    const { latencies, serverMs } = await page.evaluate(() => window.gaiaViewer);
+    const browser = latencies.slice().sort((a, b) => a - b), server = serverMs.slice().sort((a, b) => a - b);
+    console.log(`latency_ms median=${percentile(browser, 0.5).toFixed(1)} p95=${percentile(browser, 0.95).toFixed(1)} ` +
+                `samples=${browser.length} resolution=${resolution} continuous=${continuous ? 1 : 0} ` +
+                `fps=${await page.locator('#fps').textContent()}`);
+    console.log(`server_ms median=${percentile(server, 0.5).toFixed(1)} p95=${percentile(server, 0.95).toFixed(1)}`);
+    await setContinuous(page, true);
+
+    // The buttons: play the demo track, switch to PNG, download the current avatar as a .ply.
+    await page.click('#play');
+    await page.waitForFunction(() => document.getElementById('play').classList.contains('on'), null, { polling: 'raf' });
+    await nextFrame(page);
+    const demoFirst = await canvasDigest(page);
+    for (let i = 0; i < 10; ++i) await nextFrame(page);
+    check(await canvasDigest(page) !== demoFirst, 'the demo track animates the avatar');
+    await page.click('#play');
+    await page.selectOption('#format', 'PNG');
+    await page.waitForFunction(() => window.gaiaViewer.lastFormat === 'PNG', null, { polling: 'raf' });
+    check(true, 'PNG frames after switching the format');
+    await page.selectOption('#format', 'JPEG');
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
+    const ply = require('fs').readFileSync(await download.path());
+    const gaussians = await page.evaluate(() => window.gaiaViewer.model.info.gaussians);
+    check(ply.subarray(0, 4).toString() === 'ply\n' && ply.includes(`element vertex ${gaussians}\n`),
+          `Download .ply gives a 3DGS .ply (${download.suggestedFilename()}, ${ply.length} bytes)`);
+
+    // A pleasant pose for the screenshot.
+    for (const [id, v] of [['expr-1', 1.2], ['expr-3', 0.8], ['jaw', 0.12], ['head-yaw', 0.25], ['gaze-yaw', 0.15]]) {
+      await timedMove(page, id, v);
+    }
+    await nextFrame(page);
+    await page.screenshot({ path: screenshot });
+    check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
+    check((await page.evaluate(() => window.gaiaViewer.errors)).length === 0, 'no error events from the server');
+    console.log('viewer_test: ok');
+  } finally {
+    await context.close();
+  }
+}
+
+main().catch((e) => {
+  console.error(`viewer_test: ${e.message}`);
+  process.exit(1);
+});

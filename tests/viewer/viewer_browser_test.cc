@@ -1,0 +1,73 @@
+// The viewer page in a real browser: headless Debian chromium driven by Playwright
+// (tests/viewer/browser/viewer_test.js, playwright-core pinned by its package-lock.json and
+// installed with `npm ci` under GAIA_TEST_TMPDIR) against the real gaia-server. A missing
+// chromium, npm or node fails the test.
+//
+// Regenerate the README's screenshot:
+//   GAIA_VIEWER_SCREENSHOT=$PWD/docs/images/viewer.png build/release/tests/gaia_tests --gtest_filter='ViewerBrowser.*'
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "gtest/gtest.h"
+#include "tests/test_util.h"
+#include "tests/viewer/viewer_process.h"
+
+namespace gaia {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kScriptDir = fs::path(GAIA_SOURCE_DIR) / "tests/viewer/browser";
+
+std::string FileText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// node_modules of the script's package-lock.json under GAIA_TEST_TMPDIR (kept while the lock is
+// unchanged); the `npm ci` result when it had to run.
+CommandResult InstallPlaywright(const fs::path& dir) {
+  const fs::path lock = kScriptDir / "package-lock.json";
+  if (FileText(dir / "package-lock.json") == FileText(lock) && fs::exists(dir / "node_modules/playwright-core/package.json")) {
+    return {0, "node_modules up to date\n"};
+  }
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kScriptDir / "package.json", dir / "package.json");
+  fs::copy_file(lock, dir / "package-lock.json");
+  return RunCommand("cd " + dir.string() + " && npm", "ci --no-audit --no-fund");
+}
+
+TEST(ViewerBrowser, SliderChangesTheImageAndTheFpsReadoutIsLive) {
+  ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "needs Debian's chromium (deploy/install-deps.sh)";
+  const fs::path node_dir = fs::path(GAIA_TEST_TMPDIR) / "viewer_node";
+  const CommandResult npm = InstallPlaywright(node_dir);
+  ASSERT_EQ(npm.exit_code, 0) << "npm ci of tests/viewer/browser failed:\n" << npm.output;
+
+  auto server = ViewerProcess::Start();
+  ASSERT_TRUE(server);
+  const fs::path scratch = ScratchDir();
+  const char* wanted = std::getenv("GAIA_VIEWER_SCREENSHOT");
+  const fs::path screenshot = wanted ? fs::path(wanted) : scratch / "viewer.png";
+  const CommandResult run = RunCommand(
+      "NODE_PATH=" + (node_dir / "node_modules").string() + " node",
+      (kScriptDir / "viewer_test.js").string() + " --url " + server->url() + " --screenshot " + screenshot.string() +
+          " --profile " + (scratch / "chromium-profile").string());
+  std::cout << run.output;
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("ok: the displayed image changed after the slider moved"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(run.output, std::regex("ok: FPS readout is [1-9][0-9]* > 0")));
+  EXPECT_TRUE(std::regex_search(run.output, std::regex("latency_ms median=[0-9.]+ p95=[0-9.]+ samples=40")));
+  EXPECT_NE(run.output.rfind("viewer_test: ok"), std::string::npos);
+  EXPECT_EQ(FileText(screenshot).substr(0, 8), "\x89PNG\r\n\x1a\n") << "a PNG screenshot at " << screenshot;
+}
+
+}  // namespace
+}  // namespace gaia
