@@ -152,7 +152,8 @@ function onEvent(event) {
     pendingInfo = event.frame;
   } else if (event.error) {
     viewer.errors.push(event.error.message);
-    setStatus(`error: ${event.error.message}`, true);
+    if (event.error.stream_ended) viewer.streaming = false;
+    setStatus(`error: ${event.error.message}${event.error.stream_ended ? ' (stream ended: change a setting to retry)' : ''}`, true);
   }
 }
 

@@ -18,6 +18,16 @@ constexpr size_t kMaxTrackedFrames = 256;
 
 std::string ToString(google::protobuf::StringPiece s) { return std::string(s.data(), s.size()); }
 
+// Field names as in viewer.proto, defaults printed (the page reads `stream_ended: false`).
+std::string EventJson(const viewer::ViewerEvent& event) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  options.always_print_primitive_fields = true;
+  std::string json;
+  google::protobuf::util::MessageToJsonString(event, &json, options);
+  return json;
+}
+
 }  // namespace
 
 ViewerSocket::ViewerSocket(beast::tcp_stream stream, ViewerContext& context)
@@ -112,7 +122,7 @@ void ViewerSocket::StartStream(const v1::StreamConfig& config) {
 void ViewerSocket::OnStreamDone(uint64_t generation, const grpc::Status& status) {
   if (generation != generation_) return;  // replaced by a newer config
   bridge_.reset();
-  if (!status.ok()) SendError(status.error_code(), status.error_message());
+  if (!status.ok()) SendError(status.error_code(), status.error_message(), /*stream_ended=*/true);
 }
 
 void ViewerSocket::ForwardFrame(const v1::FlameFrame& frame) {
@@ -157,18 +167,15 @@ std::function<void(std::function<void(ViewerSocket&)>)> ViewerSocket::Poster() {
 }
 
 void ViewerSocket::SendEvent(const viewer::ViewerEvent& event) {
-  google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;
-  Outgoing out;
-  google::protobuf::util::MessageToJsonString(event, &out.text, options);
-  outbox_.push_back(std::move(out));
+  outbox_.push_back({EventJson(event), ""});
   Write();
 }
 
-void ViewerSocket::SendError(int code, const std::string& message) {
+void ViewerSocket::SendError(int code, const std::string& message, bool stream_ended) {
   viewer::ViewerEvent event;
   event.mutable_error()->set_code(code);
   event.mutable_error()->set_message(message);
+  event.mutable_error()->set_stream_ended(stream_ended);
   SendEvent(event);
 }
 
@@ -184,12 +191,7 @@ void ViewerSocket::SendFrame(const v1::Frame& frame) {
   info->set_bytes(static_cast<int64_t>(frame.payload().size()));
   if (auto it = received_.find(frame.sequence()); it != received_.end()) info->set_server_ms(MsSince(it->second));
   received_.erase(received_.begin(), received_.upper_bound(frame.sequence()));
-  google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;
-  Outgoing out;
-  google::protobuf::util::MessageToJsonString(event, &out.text, options);
-  out.image = frame.payload();
-  outbox_.push_back(std::move(out));
+  outbox_.push_back({EventJson(event), frame.payload()});
   Write();
 }
 

@@ -60,7 +60,7 @@ class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
   std::function<void(std::function<void(ViewerSocket&)>)> Poster();
   void OnStreamDone(uint64_t generation, const grpc::Status& status);
   void SendEvent(const viewer::ViewerEvent& event);
-  void SendError(int code, const std::string& message);
+  void SendError(int code, const std::string& message, bool stream_ended = false);
   void SendFrame(const v1::Frame& frame);
   void Write();
   void OnWrite(boost::beast::error_code ec);

@@ -56,14 +56,12 @@ class ViewerSocketClient {
   }
   void Send(const nlohmann::json& request) { Send(request.dump()); }
 
-  // The next text message, parsed; binary messages before it are kept in last_image().
+  // The next text message, parsed (images before it are skipped).
   nlohmann::json ReadEvent() {
     for (;;) {
       boost::beast::flat_buffer buffer;
       ws_.read(buffer);
-      std::string data = boost::beast::buffers_to_string(buffer.data());
-      if (ws_.got_text()) return nlohmann::json::parse(data);
-      last_image_ = std::move(data);
+      if (ws_.got_text()) return nlohmann::json::parse(boost::beast::buffers_to_string(buffer.data()));
     }
   }
   // The next event that has `key` ("frame", "error", ...), skipping others.
@@ -79,12 +77,10 @@ class ViewerSocketClient {
     ws_.read(buffer);
     return boost::beast::buffers_to_string(buffer.data());
   }
-  const std::string& last_image() const { return last_image_; }
 
  private:
   boost::asio::io_context io_;
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
-  std::string last_image_;
 };
 
 }  // namespace gaia

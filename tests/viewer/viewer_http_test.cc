@@ -166,6 +166,7 @@ TEST(ViewerSocket, BadMessagesAreErrorsNamingTheFieldAndTheStreamGoesOn) {
   const json error = socket.ReadEvent("error");
   EXPECT_EQ(error["message"], "message: " + std::to_string(oversize.size()) + " bytes, the limit is 65536");
   EXPECT_EQ(error["code"], 3) << "INVALID_ARGUMENT";
+  EXPECT_EQ(error["stream_ended"], false);
 
   socket.Send(json{{"frame", {{"sequence", 42}}}});
   EXPECT_EQ(socket.ReadEvent("frame")["sequence"], "42") << "the stream survives bad messages";
@@ -196,6 +197,7 @@ TEST(ViewerSocket, PagesCountAgainstMaxStreams) {
   const json refused = second.ReadEvent("error");
   EXPECT_EQ(refused["code"], 8) << "RESOURCE_EXHAUSTED";
   EXPECT_EQ(refused["message"], "streams: 1 open, the limit is 1 (--max-streams)");
+  EXPECT_EQ(refused["stream_ended"], true);
 }
 
 TEST(ViewerFlags, HttpPortIsRefusedWithAuthTokens) {
