@@ -7,3 +7,8 @@ target_link_libraries(gaia_core
          nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE PkgConfig::LIBZIP PkgConfig::OIIO ZLIB::ZLIB gaia_warnings gaia_arch)
 target_compile_options(gaia_core PUBLIC ${GAIA_ARCH_FLAGS})
+# oneDNN (libdnnl-dev) runs the neural generator's convolutions; Debian ships no CMake config.
+find_path(DNNL_INCLUDE_DIR dnnl.hpp REQUIRED)
+find_library(DNNL_LIBRARY dnnl REQUIRED)
+target_include_directories(gaia_core SYSTEM PRIVATE ${DNNL_INCLUDE_DIR})
+target_link_libraries(gaia_core PRIVATE ${DNNL_LIBRARY})

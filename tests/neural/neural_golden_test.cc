@@ -1,0 +1,211 @@
+// File: neural_golden_test.cc
+//
+// Golden tests of the neural generator against the clean-room PyTorch reference
+// (tests/reference/stylegan2_reference.py, written from stylegan2.md), run here through
+// /usr/bin/python3 with OMP_NUM_THREADS=2 (a missing python or torch fails the test):
+//
+//   LayersMatchTorch        full channel counts: mapping (8 layers, c 25), conv1 512→512, conv0
+//                           512→512 and 128→64 (deconv, FIR), a clamped conv1, ToRGB 512→23,
+//                           upsample2d; both conv backends; intermediates compared too
+//   TwoBranchMatchesTorch   whole two-branch generators at T=32 (expression none / full / fork,
+//                           β and camera conditioning, truncation, clamp), both backends, through
+//                           the Generator interface; plus determinism over thread counts and a
+//                           negative control (a 1e-3 change of one noise strength is caught)
+//
+// Tolerance: max|Δ| ≤ 1e-4·max|ref| per tensor.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/generator/neural/conv_onednn.h"
+#include "core/generator/neural/neural_generator.h"
+#include "core/generator/neural/upfirdn.h"
+#include "core/util/parallel.h"
+#include "gtest/gtest.h"
+#include "tests/test_util.h"
+
+namespace gaia {
+namespace {
+
+constexpr double kRelTolerance = 1e-4;
+
+std::string RunReference(const std::string& what, const std::filesystem::path& dir) {
+  const CommandResult r = RunCommand(std::string("OMP_NUM_THREADS=2 ") + GAIA_PYTHON,
+                                     std::string(GAIA_SOURCE_DIR) + "/tests/reference/stylegan2_golden.py " + what +
+                                         " --out " + dir.string());
+  return r.exit_code == 0 ? "" : "reference failed (python3 with torch is required): " + r.output;
+}
+
+double MaxRelError(const float* got, const std::vector<float>& want) {
+  double max_diff = 0, max_ref = 0;
+  for (size_t i = 0; i < want.size(); ++i) {
+    max_diff = std::max(max_diff, std::abs(static_cast<double>(got[i]) - want[i]));
+    max_ref = std::max(max_ref, std::abs(static_cast<double>(want[i])));
+  }
+  return max_diff / std::max(max_ref, 1e-30);
+}
+
+std::vector<float> Read(const Safetensors& st, const std::string& name) {
+  auto t = st.Get(name);
+  EXPECT_TRUE(t.ok()) << name;
+  if (!t.ok()) return {};
+  std::vector<int64_t> shape = (*t)->shape;
+  auto v = st.ReadFloats(name, shape);
+  EXPECT_TRUE(v.ok()) << v.status();
+  return v.ok() ? *v : std::vector<float>{};
+}
+
+#define EXPECT_CLOSE(got, want, what)                                        \
+  do {                                                                       \
+    const double e_ = MaxRelError(got, want);                                \
+    std::printf("  %-40s max rel err %.3g\n", std::string(what).c_str(), e_); \
+    EXPECT_LE(e_, kRelTolerance) << what;                                    \
+  } while (false)
+
+std::vector<std::shared_ptr<const ConvBackend>> Backends() {
+  return {std::shared_ptr<const ConvBackend>(NewReferenceConvBackend()),
+          std::shared_ptr<const ConvBackend>(NewOneDnnConvBackend())};
+}
+
+TEST(NeuralGolden, LayersMatchTorch) {
+  const auto dir = ScratchDir();
+  ASSERT_EQ(RunReference("layers", dir), "");
+  auto weights = LoadSafetensors((dir / "layers.safetensors").string());
+  auto io = LoadSafetensors((dir / "layers.io.safetensors").string());
+  ASSERT_TRUE(weights.ok() && io.ok());
+
+  auto mapping = MappingNetwork::Load(*weights, "mapping", 512);
+  ASSERT_TRUE(mapping.ok()) << mapping.status();
+  EXPECT_EQ(mapping->num_layers(), 8);
+  std::vector<float> w(512), scratch;
+  mapping->Map(Read(*io, "mapping.z"), Read(*io, "mapping.c"), 0.7f, w, scratch);
+  EXPECT_CLOSE(w.data(), Read(*io, "mapping.w"), "mapping (8 fc, c 25, psi 0.7)");
+
+  struct Case { const char* name; int cin, res, up; std::optional<float> clamp; };
+  for (const Case& c : {Case{"conv1_512", 512, 16, 1, {}}, Case{"conv0_512", 512, 16, 2, {}},
+                        Case{"conv0_128", 128, 64, 2, {}}, Case{"conv1_clamp", 64, 32, 1, 0.5f}}) {
+    auto layer = SynthesisLayer::Load(*weights, c.name, c.cin, c.res, c.up, c.clamp);
+    ASSERT_TRUE(layer.ok()) << layer.status();
+    const std::vector<float> x = Read(*io, std::string(c.name) + ".x");
+    const std::vector<float> ws = Read(*io, std::string(c.name) + ".w");
+    for (const auto& backend : Backends()) {
+      const std::string tag = std::string(c.name) + " " + std::string(backend->name());
+      ModulatedLayerState state = layer->NewState(*backend);
+      const ConvShape s = layer->conv_shape();
+      std::vector<float> deconv(static_cast<size_t>(s.out_h()) * s.out_w() * s.cout);
+      std::vector<float> fir_tmp(deconv.size()), y(static_cast<size_t>(c.res) * c.res * s.cout);
+      layer->Modulate(ws.data(), state);
+      if (c.up == 2) {
+        state.conv->Run(x.data(), state.weight.data(), deconv.data(), nullptr);
+        EXPECT_CLOSE(deconv.data(), Read(*io, std::string(c.name) + ".deconv"), tag + " deconv");
+        FirAfterDeconv(deconv.data(), c.res / 2, c.res / 2, s.cout, fir_tmp.data(), y.data(), nullptr);
+      } else {
+        state.conv->Run(x.data(), state.weight.data(), y.data(), nullptr);
+      }
+      EXPECT_CLOSE(y.data(), Read(*io, std::string(c.name) + ".conv"), tag + " conv");
+      ThreadPool pool(2);
+      layer->Forward(ws.data(), x.data(), state, deconv.data(), fir_tmp.data(), y.data(), &pool);
+      EXPECT_CLOSE(y.data(), Read(*io, std::string(c.name) + ".y"), tag + " output");
+    }
+  }
+
+  auto rgb = ToRgbLayer::Load(*weights, "torgb", 512, {});
+  ASSERT_TRUE(rgb.ok()) << rgb.status();
+  ModulatedLayerState state = rgb->NewState();
+  std::vector<float> y(8 * 8 * 23);
+  rgb->Forward(Read(*io, "torgb.w").data(), Read(*io, "torgb.x").data(), 64, state, y.data(), false, nullptr);
+  EXPECT_CLOSE(y.data(), Read(*io, "torgb.y"), "torgb 512->23");
+  std::vector<float> up(16 * 16 * 23);
+  Upsample2d(Read(*io, "upsample.x").data(), 8, 8, 23, up.data(), nullptr);
+  EXPECT_CLOSE(up.data(), Read(*io, "upsample.y"), "upsample2d");
+}
+
+struct E2eCase {
+  std::unique_ptr<NeuralGenerator> generator;
+  IdentitySpec spec;
+  std::vector<float> cond;
+};
+
+E2eCase LoadCase(const Safetensors& weights, const Safetensors& io, std::shared_ptr<const ConvBackend> backend) {
+  E2eCase c;
+  auto g = NeuralGenerator::Load(weights, {.n_shape = 0, .backend = std::move(backend)});
+  EXPECT_TRUE(g.ok()) << g.status();
+  if (!g.ok()) return c;
+  c.generator = std::move(*g);
+  c.spec.z = Read(io, "z");
+  c.spec.beta = Read(io, "beta");
+  const std::vector<float> camera = Read(io, "camera");
+  std::copy(camera.begin(), camera.end(), c.spec.camera.begin());
+  c.spec.truncation = Read(io, "psi")[0];
+  if (io.Has("cond")) c.cond = Read(io, "cond");
+  return c;
+}
+
+void RunExpression(const NeuralGenerator& g, std::shared_ptr<const GeneratedIdentity> id, const std::vector<float>& cond,
+                   AttributeMaps& delta, ThreadPool* pool) {
+  auto branch = g.NewExpressionBranch(std::move(id));
+  ExpressionInput in;
+  in.expr = std::span<const float>(cond.data(), 50);
+  std::copy_n(cond.begin() + 50, 3, in.jaw_pose.begin());
+  std::copy_n(cond.begin() + 53, 2, in.eyelids.begin());
+  in.pool = pool;
+  branch->Generate(in, delta);
+}
+
+TEST(NeuralGolden, TwoBranchMatchesTorch) {
+  const auto dir = ScratchDir();
+  ASSERT_EQ(RunReference("e2e", dir), "");
+  ThreadPool pool(2);
+  for (const std::string mode : {"none", "full", "fork"}) {
+    auto weights = LoadSafetensors((dir / ("e2e_" + mode + ".safetensors")).string());
+    auto io = LoadSafetensors((dir / ("e2e_" + mode + ".io.safetensors")).string());
+    ASSERT_TRUE(weights.ok() && io.ok());
+    for (const auto& backend : Backends()) {
+      const std::string tag = mode + " " + std::string(backend->name());
+      E2eCase c = LoadCase(*weights, *io, backend);
+      ASSERT_NE(c.generator, nullptr);
+      EXPECT_EQ(c.generator->resolution(), 32);
+      auto id = c.generator->GenerateIdentity(c.spec, &pool);
+      ASSERT_TRUE(id.ok()) << id.status();
+      EXPECT_CLOSE(id->w_s.data(), Read(*io, "w"), tag + " w_s");
+      EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), tag + " identity maps");
+      auto shared = std::make_shared<const GeneratedIdentity>(*id);
+      if (mode != "none") {
+        AttributeMaps delta;
+        RunExpression(*c.generator, shared, c.cond, delta, &pool);
+        EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), tag + " expression offsets");
+      }
+      // Determinism: the same spec with no pool (one thread of ours) gives the same bits.
+      auto again = c.generator->GenerateIdentity(c.spec, nullptr);
+      ASSERT_TRUE(again.ok());
+      EXPECT_EQ(again->maps.values, id->maps.values) << tag;
+      EXPECT_EQ(again->w_s, id->w_s) << tag;
+    }
+  }
+}
+
+TEST(NeuralGolden, ToleranceCatchesAOneInAThousandWeightChange) {
+  const auto dir = ScratchDir();
+  ASSERT_EQ(RunReference("e2e", dir), "");
+  auto weights = LoadSafetensors((dir / "e2e_none.safetensors").string());
+  auto io = LoadSafetensors((dir / "e2e_none.io.safetensors").string());
+  ASSERT_TRUE(weights.ok() && io.ok());
+  std::map<std::string, std::pair<std::vector<int64_t>, std::vector<float>>> tensors;
+  for (const auto& [name, t] : weights->tensors()) tensors[name] = {t.shape, *weights->ReadFloats(name, t.shape)};
+  tensors["synthesis.b16.conv1.noise_strength"].second[0] *= 1.001f;
+  const std::string bytes = SerializeSafetensors(tensors, weights->metadata());
+  auto changed = ParseSafetensors({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+  ASSERT_TRUE(changed.ok()) << changed.status();
+  E2eCase c = LoadCase(*changed, *io, std::shared_ptr<const ConvBackend>(NewReferenceConvBackend()));
+  ASSERT_NE(c.generator, nullptr);
+  auto id = c.generator->GenerateIdentity(c.spec, nullptr);
+  ASSERT_TRUE(id.ok());
+  const double e = MaxRelError(id->maps.values.data(), Read(*io, "maps"));
+  std::printf("  negative control: max rel err %.3g\n", e);
+  EXPECT_GT(e, kRelTolerance);
+}
+
+}  // namespace
+}  // namespace gaia

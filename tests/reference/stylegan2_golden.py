@@ -1,0 +1,100 @@
+"""Writes golden data for tests/neural (run by the gtest under /usr/bin/python3).
+
+  stylegan2_golden.py layers --out DIR    full-channel layer checks: mapping (8 layers, c 25),
+                                          conv1 512→512 @16², conv0 512→512 8→16, conv0 128→64
+                                          32→64, torgb 512→23, upsample2d
+  stylegan2_golden.py e2e --out DIR       two-branch generators at T=32, reduced channels, one
+                                          per expression mode (none, full, fork), written in
+                                          GAIA's weight format, with inputs and outputs
+
+Each case writes <name>.safetensors (weights + metadata) and <name>.io.safetensors (inputs and
+expected outputs, activations HWC).
+"""
+import argparse
+import os
+
+import torch
+
+import stylegan2_reference as ref
+
+
+def layers(out):
+    torch.manual_seed(1)
+    weights, io = {}, {}
+    m = ref.Mapping(512, 25, 512, 8)
+    ref.randomize(m, 11)
+    z, c = torch.randn(1, 512), torch.randn(1, 25)
+    with torch.no_grad():
+        w = m(z, c, 0.7)
+    weights.update({f'mapping.{k}': v for k, v in m.state_dict().items()})
+    io.update({'mapping.z': z[0], 'mapping.c': c[0], 'mapping.w': w[0]})
+    cases = [('conv1_512', 512, 512, 16, 1, None), ('conv0_512', 512, 512, 16, 2, None),
+             ('conv0_128', 128, 64, 64, 2, None), ('conv1_clamp', 64, 64, 32, 1, 0.5)]
+    for index, (name, cin, cout, res, up, clamp) in enumerate(cases):
+        layer = ref.SynthesisLayer(cin, cout, 512, res, up, clamp)
+        ref.randomize(layer, 20 + index)
+        x = torch.randn(1, cin, res // up, res // up)
+        ws = torch.randn(1, 512)
+        with torch.no_grad():
+            y = layer(x, ws)
+        weights.update({f'{name}.{k}': v for k, v in layer.state_dict().items()})
+        io.update({f'{name}.w': ws[0], f'{name}.x': ref.hwc(x), f'{name}.y': ref.hwc(y),
+                   f'{name}.conv': ref.hwc(layer.trace['conv'])})
+        if up == 2:
+            io[f'{name}.deconv'] = ref.hwc(layer.trace['deconv'])
+    rgb = ref.ToRGB(512, 23, 512, None)
+    ref.randomize(rgb, 5)
+    x, ws = torch.randn(1, 512, 8, 8), torch.randn(1, 512)
+    with torch.no_grad():
+        y = rgb(x, ws)
+    weights.update({f'torgb.{k}': v for k, v in rgb.state_dict().items()})
+    io.update({'torgb.w': ws[0], 'torgb.x': ref.hwc(x), 'torgb.y': ref.hwc(y)})
+    img = torch.randn(1, 23, 8, 8)
+    io.update({'upsample.x': ref.hwc(img), 'upsample.y': ref.hwc(ref.upsample2d(img))})
+    ref.save_safetensors(weights, os.path.join(out, 'layers.safetensors'))
+    ref.save_safetensors(io, os.path.join(out, 'layers.io.safetensors'))
+
+
+E2E = {
+    'none': dict(expression='none'),
+    'full': dict(expression='full'),
+    'fork': dict(expression='fork', fork_resolution=8, conv_clamp=2.0),
+}
+
+
+def e2e_config(mode):
+    cfg = dict(z_dim=64, w_dim=64, map_layers=2, resolution=32, img_channels=22, channel_base=256, channel_max=32,
+               camera_dim=25, beta_dim=10, expr_dim=50, conv_clamp=None)
+    cfg.update(E2E[mode])
+    return cfg
+
+
+def e2e(out):
+    for mode in E2E:
+        cfg = e2e_config(mode)
+        g = ref.TwoBranchGenerator(cfg)
+        ref.randomize(g, 100 + len(mode))
+        gen = torch.Generator().manual_seed(7)
+        z = torch.randn(1, cfg['z_dim'], generator=gen)
+        camera = torch.randn(1, 25, generator=gen)
+        beta = torch.randn(1, cfg['beta_dim'], generator=gen)
+        psi = 0.7
+        io = {'z': z[0], 'camera': camera[0], 'beta': beta[0], 'psi': torch.tensor([psi])}
+        with torch.no_grad():
+            w, maps = g.identity(z, torch.cat([camera, beta], dim=1), psi)
+            io.update({'w': w[0], 'maps': ref.hwc(maps)})
+            if mode != 'none':
+                cond = torch.randn(1, cfg['expr_dim'] + 5, generator=gen)
+                io.update({'cond': cond[0], 'delta': ref.hwc(g.expression_offsets(w, cond))})
+        ref.save_safetensors(g.state_dict(), os.path.join(out, f'e2e_{mode}.safetensors'), ref.gaia_metadata(cfg))
+        ref.save_safetensors(io, os.path.join(out, f'e2e_{mode}.io.safetensors'))
+
+
+if __name__ == '__main__':
+    torch.set_num_threads(int(os.environ.get('OMP_NUM_THREADS', '2')))
+    p = argparse.ArgumentParser()
+    p.add_argument('what', choices=['layers', 'e2e'])
+    p.add_argument('--out', required=True)
+    a = p.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    {'layers': layers, 'e2e': e2e}[a.what](a.out)
