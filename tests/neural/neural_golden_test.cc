@@ -11,18 +11,24 @@
 //                           β and camera conditioning, truncation, clamp), both backends, through
 //                           the Generator interface; plus determinism over thread counts and a
 //                           negative control (a 1e-3 change of one noise strength is caught)
+//   ConvertedStateDictMatchesTorch   tools/convert_stylegan_checkpoint.py on checkpoint-style
+//                           state_dicts of the reference (foreign prefix, fp16 tensors, GGHead
+//                           buffers, an unrelated key), identity-only and two-branch fork
 //
 // Tolerance: max|Δ| ≤ 1e-4·max|ref| per tensor.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "core/generator/neural/conv_onednn.h"
 #include "core/generator/neural/neural_generator.h"
+#include "core/generator/neural/random_weights.h"
 #include "core/generator/neural/upfirdn.h"
 #include "core/util/parallel.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/test_util.h"
 
@@ -205,6 +211,83 @@ TEST(NeuralGolden, ToleranceCatchesAOneInAThousandWeightChange) {
   const double e = MaxRelError(id->maps.values.data(), Read(*io, "maps"));
   std::printf("  negative control: max rel err %.3g\n", e);
   EXPECT_GT(e, kRelTolerance);
+}
+
+TEST(NeuralGolden, ConvertedStateDictMatchesTorch) {
+  const auto dir = ScratchDir();
+  ASSERT_EQ(RunReference("convert", dir), "");
+  const std::string converter = std::string(GAIA_SOURCE_DIR) + "/tools/convert_stylegan_checkpoint.py ";
+  const std::string common = " --beta-dim 10 --gghead-quaternion-permutation 0";
+  struct Case { std::string mode, args; };
+  for (const Case& c : {Case{"none", common}, Case{"fork", common + " --layout two-branch --expression fork "
+                                                              "--fork-resolution 8 --conv-clamp 2.0"}}) {
+    const std::string out = (dir / (c.mode + ".safetensors")).string();
+    const CommandResult r = RunCommand(GAIA_PYTHON, converter + (dir / ("convert_" + c.mode + ".pt")).string() + " " +
+                                                        out + c.args);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("dropped: discriminator_ema.step"), std::string::npos) << r.output;
+    auto weights = LoadSafetensors(out);
+    auto io = LoadSafetensors((dir / ("convert_" + c.mode + ".io.safetensors")).string());
+    ASSERT_TRUE(weights.ok() && io.ok());
+    EXPECT_TRUE(weights->Has("gghead._uv_grid") && weights->Has("gghead._flame_vertices"));
+    E2eCase e = LoadCase(*weights, *io, std::shared_ptr<const ConvBackend>(NewOneDnnConvBackend()));
+    ASSERT_NE(e.generator, nullptr);
+    auto id = e.generator->GenerateIdentity(e.spec, nullptr);
+    ASSERT_TRUE(id.ok()) << id.status();
+    EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), "converted " + c.mode + " identity maps");
+    if (c.mode == "fork") {
+      AttributeMaps delta;
+      RunExpression(*e.generator, std::make_shared<const GeneratedIdentity>(*id), e.cond, delta, nullptr);
+      EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), "converted fork expression offsets");
+    }
+  }
+}
+
+TEST(NeuralGolden, RejectsWrongTensorsNamingThem) {
+  const std::string good = RandomNeuralWeights({.resolution = 16, .channel_base = 64, .channel_max = 16, .z_dim = 8,
+                                                .w_dim = 8, .expression = "fork", .fork_resolution = 8});
+  auto parse = [](const std::string& bytes) {
+    return *ParseSafetensors({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+  };
+  ASSERT_TRUE(NeuralGenerator::Load(parse(good), {}).ok());
+  const Safetensors st = parse(good);
+  auto error_with = [&](const std::string& name, std::vector<int64_t> shape, std::map<std::string, std::string> meta) {
+    std::map<std::string, std::pair<std::vector<int64_t>, std::vector<float>>> t;
+    for (const auto& [n, info] : st.tensors()) t[n] = {info.shape, *st.ReadFloats(n, info.shape)};
+    if (!name.empty()) {
+      if (shape.empty() && name.back() == '-') {
+        t.erase(name.substr(0, name.size() - 1));
+      } else {
+        int64_t n = 1;
+        for (int64_t d : shape) n *= d;
+        t[name] = {shape, std::vector<float>(n, 0.5f)};
+      }
+    }
+    std::map<std::string, std::string> m = st.metadata();
+    for (const auto& [k, v] : meta) m[k] = v;
+    auto g = NeuralGenerator::Load(parse(SerializeSafetensors(t, m)), {});
+    return g.ok() ? std::string("ok") : std::string(g.status().message());
+  };
+  using ::testing::HasSubstr;
+  EXPECT_THAT(error_with("synthesis.b8.conv1.weight", {16, 15, 3, 3}, {}), HasSubstr("'synthesis.b8.conv1.weight'"));
+  EXPECT_THAT(error_with("synthesis.b16.torgb.weight", {23, 16, 1, 1}, {}), HasSubstr("23"));
+  EXPECT_THAT(error_with("mapping.w_avg-", {}, {}), HasSubstr("'mapping.w_avg'"));
+  EXPECT_THAT(error_with("synthesis.b4.conv1.resample_filter", {4, 4}, {}), HasSubstr("[1,3,3,1]"));
+  EXPECT_THAT(error_with("", {}, {{"gaia.format", "x"}}), HasSubstr("'gaia.format'"));
+  EXPECT_THAT(error_with("", {}, {{"camera_dim", "0"}}), HasSubstr("c_dim"));
+  EXPECT_THAT(error_with("", {}, {{"expression", "half"}}), HasSubstr("'expression'"));
+  EXPECT_THAT(error_with("", {}, {{"expression_fork_resolution", "16"}}), HasSubstr("fork_resolution"));
+  EXPECT_THAT(error_with("", {}, {{"conv_clamp", "-1"}}), HasSubstr("conv_clamp"));
+  auto g = NeuralGenerator::Load(parse(good), {.n_shape = 4});
+  ASSERT_TRUE(g.ok());
+  IdentitySpec spec;
+  spec.z = {1, 2, 3};
+  EXPECT_THAT(std::string((*g)->GenerateIdentity(spec, nullptr).status().message()), HasSubstr("z: 3 values"));
+  spec.z.clear();
+  spec.beta.assign(5, 0.1f);
+  EXPECT_THAT(std::string((*g)->GenerateIdentity(spec, nullptr).status().message()), HasSubstr("beta: 5 values"));
+  spec.beta = {NAN};
+  EXPECT_THAT(std::string((*g)->GenerateIdentity(spec, nullptr).status().message()), HasSubstr("beta[0]"));
 }
 
 }  // namespace

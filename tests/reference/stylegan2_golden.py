@@ -6,6 +6,8 @@
   stylegan2_golden.py e2e --out DIR       two-branch generators at T=32, reduced channels, one
                                           per expression mode (none, full, fork), written in
                                           GAIA's weight format, with inputs and outputs
+  stylegan2_golden.py convert --out DIR   torch.save()d state_dicts in checkpoint style (foreign
+                                          prefix, fp16 tensors, extra buffers) for the converter
 
 Each case writes <name>.safetensors (weights + metadata) and <name>.io.safetensors (inputs and
 expected outputs, activations HWC).
@@ -69,32 +71,62 @@ def e2e_config(mode):
     return cfg
 
 
+def run_case(g, cfg):
+    """Inputs and expected outputs of one two-branch generator."""
+    gen = torch.Generator().manual_seed(7)
+    z = torch.randn(1, cfg['z_dim'], generator=gen)
+    camera = torch.randn(1, 25, generator=gen)
+    beta = torch.randn(1, cfg['beta_dim'], generator=gen)
+    psi = 0.7
+    io = {'z': z[0], 'camera': camera[0], 'beta': beta[0], 'psi': torch.tensor([psi])}
+    with torch.no_grad():
+        w, maps = g.identity(z, torch.cat([camera, beta], dim=1), psi)
+        io.update({'w': w[0], 'maps': ref.hwc(maps)})
+        if cfg['expression'] != 'none':
+            cond = torch.randn(1, cfg['expr_dim'] + 5, generator=gen)
+            io.update({'cond': cond[0], 'delta': ref.hwc(g.expression_offsets(w, cond))})
+    return io
+
+
 def e2e(out):
     for mode in E2E:
         cfg = e2e_config(mode)
         g = ref.TwoBranchGenerator(cfg)
         ref.randomize(g, 100 + len(mode))
-        gen = torch.Generator().manual_seed(7)
-        z = torch.randn(1, cfg['z_dim'], generator=gen)
-        camera = torch.randn(1, 25, generator=gen)
-        beta = torch.randn(1, cfg['beta_dim'], generator=gen)
-        psi = 0.7
-        io = {'z': z[0], 'camera': camera[0], 'beta': beta[0], 'psi': torch.tensor([psi])}
-        with torch.no_grad():
-            w, maps = g.identity(z, torch.cat([camera, beta], dim=1), psi)
-            io.update({'w': w[0], 'maps': ref.hwc(maps)})
-            if mode != 'none':
-                cond = torch.randn(1, cfg['expr_dim'] + 5, generator=gen)
-                io.update({'cond': cond[0], 'delta': ref.hwc(g.expression_offsets(w, cond))})
         ref.save_safetensors(g.state_dict(), os.path.join(out, f'e2e_{mode}.safetensors'), ref.gaia_metadata(cfg))
-        ref.save_safetensors(io, os.path.join(out, f'e2e_{mode}.io.safetensors'))
+        ref.save_safetensors(run_case(g, cfg), os.path.join(out, f'e2e_{mode}.io.safetensors'))
+
+
+def convert(out):
+    """State_dicts as a checkpoint would hold them, for tools/convert_stylegan_checkpoint.py: the
+    backbone under a foreign prefix, fp16 conv1 weights, GGHead-style buffers and an unrelated key."""
+    for mode in ('none', 'fork'):
+        cfg = e2e_config(mode)
+        g = ref.TwoBranchGenerator(cfg)
+        ref.randomize(g, 300 + len(mode))
+        with torch.no_grad():
+            for name, p in g.named_parameters():
+                if name.endswith('conv1.weight'):
+                    p.copy_(p.half().float())
+        sd = {}
+        for k, v in g.state_dict().items():
+            if k.startswith('mapping.') or k.startswith('synthesis.'):
+                k = '_backbone.' + k
+            elif k.startswith('zero_conv_position.'):
+                k = 'model.' + k
+            sd[k] = v.half() if k.endswith('conv1.weight') else v
+        sd['_uv_grid'] = torch.rand(1, 100, 1, 2)
+        sd['_flame_vertices'] = torch.rand(1, 100, 3)
+        sd['discriminator_ema.step'] = torch.zeros(1)
+        torch.save(sd, os.path.join(out, f'convert_{mode}.pt'))
+        ref.save_safetensors(run_case(g, cfg), os.path.join(out, f'convert_{mode}.io.safetensors'))
 
 
 if __name__ == '__main__':
     torch.set_num_threads(int(os.environ.get('OMP_NUM_THREADS', '2')))
     p = argparse.ArgumentParser()
-    p.add_argument('what', choices=['layers', 'e2e'])
+    p.add_argument('what', choices=['layers', 'e2e', 'convert'])
     p.add_argument('--out', required=True)
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    {'layers': layers, 'e2e': e2e}[a.what](a.out)
+    {'layers': layers, 'e2e': e2e, 'convert': convert}[a.what](a.out)
