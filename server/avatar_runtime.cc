@@ -4,27 +4,50 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "absl/strings/str_format.h"
 #include "core/head/head_model_source.h"
+#include "core/io/file_bytes.h"
+#include "core/io/safetensors.h"
+#include "server/identity_id.h"
 #include "core/util/status_macros.h"
 
 namespace gaia {
 
 absl::StatusOr<std::unique_ptr<AvatarRuntime>> AvatarRuntime::Create(const ServerOptions& options) {
-  if (options.generator != "procedural") {
-    return absl::InvalidArgumentError("--generator: '" + options.generator +
-                                      "' is not available in this build (only 'procedural'; neural weights come with "
-                                      "the neural generator)");
+  if (options.generator != "procedural" && options.generator != "neural") {
+    return absl::InvalidArgumentError("--generator: '" + options.generator + "', must be procedural or neural");
   }
-  if (!options.weights.empty()) {
-    return absl::InvalidArgumentError("--weights: the procedural generator takes no weights");
+  if ((options.generator == "neural") != !options.weights.empty()) {
+    return absl::InvalidArgumentError(options.generator == "neural"
+                                          ? "--weights: the neural generator needs a weight file"
+                                          : "--weights: the procedural generator takes no weights");
   }
   std::unique_ptr<AvatarRuntime> rt(new AvatarRuntime());
   rt->options_ = options;
   ASSIGN_OR_RETURN(auto head, LoadHeadModel(options.head_model));
-  rt->fingerprint_ = ModelFingerprint(*head, options.generator, kProceduralGeneratorVersion, options.uv_resolution);
   ASSIGN_OR_RETURN(rt->rig_, BuildAvatarRig(head, options.uv_resolution, options.uv_resolution));
-  rt->generator_ = std::make_unique<ProceduralGenerator>(rt->rig_);
-  rt->limits_ = ServerLimits{head->n_shape, head->n_expr, kProceduralZDim, options.max_resolution, {options.generator}};
+  rt->procedural_ = std::make_unique<ProceduralGenerator>(rt->rig_);
+  rt->generator_ = rt->procedural_.get();
+  int z_dim = kProceduralZDim;
+  if (options.generator == "neural") {
+    // The fingerprint hashes the weight file, so different weights never share identity ids.
+    ASSIGN_OR_RETURN(const std::string bytes, ReadFileBytes(options.weights, "--weights"));
+    auto st = ParseSafetensors({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+    if (!st.ok()) return WithPath(st.status(), options.weights);
+    auto neural = NeuralGenerator::Load(*st, {.n_shape = head->n_shape, .backend = nullptr});
+    if (!neural.ok()) return WithPath(neural.status(), options.weights);
+    rt->neural_ = std::move(*neural);
+    if (rt->neural_->resolution() != options.uv_resolution) {
+      return absl::InvalidArgumentError(absl::StrFormat("--uv-resolution: %d, but the weights write %d² maps",
+                                                        options.uv_resolution, rt->neural_->resolution()));
+    }
+    rt->generator_ = rt->neural_.get();
+    z_dim = rt->neural_->z_dim();
+    rt->fingerprint_ = ModelFingerprint(*head, "neural:" + Sha256Hex(bytes), kNeuralGeneratorVersion, options.uv_resolution);
+  } else {
+    rt->fingerprint_ = ModelFingerprint(*head, options.generator, kProceduralGeneratorVersion, options.uv_resolution);
+  }
+  rt->limits_ = ServerLimits{head->n_shape, head->n_expr, z_dim, options.max_resolution, {options.generator}};
   rt->registry_ = std::make_unique<IdentityRegistry>(options.data_dir, rt->fingerprint_);
   std::vector<std::string> skipped;
   RETURN_IF_ERROR(rt->registry_->Load(&skipped));
@@ -58,7 +81,7 @@ ImageEncoding AvatarRuntime::Encoding(const std::string& identity_id, const Outp
   ImageEncoding e;
   e.format = output.format == v1::PNG ? ImageFormat::kPng : ImageFormat::kJpeg;
   e.jpeg_quality = output.jpeg_quality;
-  e.digital_source_type = kDigitalSourceAlgorithmic;  // procedural; neural: trainedAlgorithmicMedia
+  e.digital_source_type = neural_ ? kDigitalSourceTrainedAlgorithmic : kDigitalSourceAlgorithmic;
   e.identity_id = identity_id;
   e.model_fingerprint = fingerprint_;
   return e;
@@ -84,7 +107,7 @@ void AvatarRuntime::FillModelInfo(v1::ModelInfo* out) const {
   out->set_num_joints(kNumJoints);
   out->set_has_eyelids(head.has_eyelids());
   out->add_generators(options_.generator);
-  out->set_z_dim(kProceduralZDim);
+  out->set_z_dim(limits_.z_dim);
   out->set_uv_resolution(options_.uv_resolution);
   out->set_gaussians(rig_->size());
   out->set_max_resolution(options_.max_resolution);

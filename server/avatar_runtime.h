@@ -12,6 +12,7 @@
 #include "core/avatar/avatar.h"
 #include "core/encode/image_encoder.h"
 #include "core/generator/procedural_generator.h"
+#include "core/generator/neural/neural_generator.h"
 #include "gaia/v1/avatar.pb.h"
 #include "server/executor.h"
 #include "server/identity_cache.h"
@@ -24,6 +25,7 @@ namespace gaia {
 
 inline constexpr int kProceduralGeneratorVersion = 1;
 inline constexpr int kProceduralZDim = 512;
+inline constexpr int kNeuralGeneratorVersion = 1;
 
 class AvatarRuntime {
  public:
@@ -33,7 +35,8 @@ class AvatarRuntime {
   const ServerLimits& limits() const { return limits_; }
   const std::string& fingerprint() const { return fingerprint_; }
   const AvatarRig& rig() const { return *rig_; }
-  const FaceAnchors& anchors() const { return generator_->anchors(); }
+  // Framing anchors come from the procedural generator (they depend on the head only).
+  const FaceAnchors& anchors() const { return procedural_->anchors(); }
   IdentityRegistry& registry() { return *registry_; }
   IdentityCache& cache() { return *cache_; }
   Executor& executor() { return *executor_; }
@@ -55,7 +58,9 @@ class AvatarRuntime {
   ServerLimits limits_;
   std::string fingerprint_;
   std::shared_ptr<const AvatarRig> rig_;
-  std::unique_ptr<ProceduralGenerator> generator_;
+  std::unique_ptr<ProceduralGenerator> procedural_;
+  std::unique_ptr<NeuralGenerator> neural_;  // --generator neural
+  const Generator* generator_ = nullptr;     // the one identities come from
   std::unique_ptr<IdentityRegistry> registry_;
   std::unique_ptr<IdentityCache> cache_;
   std::unique_ptr<ServerMetrics> metrics_;

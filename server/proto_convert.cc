@@ -41,7 +41,7 @@ bool IsLossless(v1::DeliveryPolicy policy) { return policy == v1::LOSSLESS; }
 
 absl::StatusOr<ServerIdentitySpec> SpecFromProto(const v1::IdentitySpec& p, const ServerLimits& limits) {
   ServerIdentitySpec s;
-  s.generator = p.generator().empty() ? "procedural" : p.generator();
+  s.generator = p.generator().empty() ? limits.generators.front() : p.generator();  // empty: the served one
   if (std::find(limits.generators.begin(), limits.generators.end(), s.generator) == limits.generators.end()) {
     return Invalid("spec.generator", "'" + s.generator + "' is not served here (see GetModelInfo.generators)");
   }

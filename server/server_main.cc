@@ -1,7 +1,7 @@
 // gaia-server: the avatar streaming service (gaia.v1.AvatarService over gRPC).
 //
 //   gaia-server [--port 50051] [--threads N] [--cache-mb MB] [--head-model procedural|FILE.npz]
-//               [--generator procedural] [--weights FILE] [--max-streams N] [--max-resolution R]
+//               [--generator procedural|neural] [--weights FILE.safetensors] [--max-streams N] [--max-resolution R]
 //               [--data-dir DIR] [--uv-resolution T] [--host ADDR] [--metrics-port P]
 //               [--tls-cert FILE --tls-key FILE] [--auth-tokens FILE]
 //
@@ -31,8 +31,8 @@ ABSL_FLAG(int, port, 50051, "port to listen on (0 = any free port)");
 ABSL_FLAG(int, threads, 0, "render threads (0 = all hardware threads)");
 ABSL_FLAG(int64_t, cache_mb, 1024, "identity cache budget in MiB");
 ABSL_FLAG(std::string, head_model, "procedural", "'procedural' or a converted FLAME .npz");
-ABSL_FLAG(std::string, generator, "procedural", "identity generator");
-ABSL_FLAG(std::string, weights, "", "generator weights (neural generators)");
+ABSL_FLAG(std::string, generator, "procedural", "identity generator: procedural or neural (needs --weights)");
+ABSL_FLAG(std::string, weights, "", "neural generator weights, GAIA safetensors (docs/neural.md)");
 ABSL_FLAG(int, max_streams, 16, "open Animate streams at most");
 ABSL_FLAG(int, max_resolution, 2048, "largest image side");
 ABSL_FLAG(int, max_streams_per_client, 0, "open streams per client (its token, else its address); 0 = no limit");

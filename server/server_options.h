@@ -13,7 +13,7 @@ struct ServerOptions {
   size_t cache_mb = 1024;            // identity cache budget
   std::string head_model = "procedural";
   std::string generator = "procedural";
-  std::string weights;               // neural generators (not available yet)
+  std::string weights;               // --generator neural: GAIA safetensors weights
   int max_streams = 16;
   int max_streams_per_client = 0;    // 0 = no per-client limit (client = token, else peer address)
   int max_resolution = 2048;

@@ -1,9 +1,13 @@
 #include "tools/avatar_command.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "absl/strings/str_format.h"
+#include "core/generator/neural/random_weights.h"
+#include "core/io/file_bytes.h"
 #include "core/io/flame_params_json.h"
 #include "core/io/ply.h"
 #include "core/uv/uv_bindings.h"
@@ -89,7 +93,7 @@ absl::Status ValidateAvatarCommandOptions(const AvatarCommandOptions& o) {
 
 absl::Status RunAvatarRender(const AvatarCommandOptions& options) {
   RETURN_IF_ERROR(ValidateAvatarCommandOptions(options));
-  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution));
+  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights));
   ASSIGN_OR_RETURN(const FlameParams params, FrameParams(options, *scene->rig().head));
   ASSIGN_OR_RETURN(const Camera camera, CommandCamera(options, *scene));
   ASSIGN_OR_RETURN(const Vec3f background, ParseBackground(options.background));
@@ -102,7 +106,7 @@ absl::Status RunAvatarRender(const AvatarCommandOptions& options) {
 
 absl::Status RunAvatarExportPly(const AvatarCommandOptions& options) {
   RETURN_IF_ERROR(ValidateAvatarCommandOptions(options));
-  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution));
+  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights));
   ASSIGN_OR_RETURN(const FlameParams params, FrameParams(options, *scene->rig().head));
   ASSIGN_OR_RETURN(auto identity, scene->NewIdentity(SpecOf(options, params)));
   SkinningOptions skinning;
@@ -113,7 +117,7 @@ absl::Status RunAvatarExportPly(const AvatarCommandOptions& options) {
 
 absl::Status RunAvatarSheet(const AvatarCommandOptions& options) {
   RETURN_IF_ERROR(ValidateAvatarCommandOptions(options));
-  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution));
+  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights));
   ASSIGN_OR_RETURN(const Vec3f background, ParseBackground(options.background));
   const int r = options.resolution;
   if (options.kind == "grid") {
@@ -150,6 +154,29 @@ absl::Status RunAvatarSheet(const AvatarCommandOptions& options) {
     Paste(scene->Render(avatar->Animate(params), camera, background), v * r, 0, strip);
   }
   return WritePngDisplay(options.out_path, strip);
+}
+
+}  // namespace gaia
+
+namespace gaia {
+
+absl::Status RunRandomWeights(const AvatarCommandOptions& options, const std::string& expression) {
+  if (options.out_path.empty()) return absl::InvalidArgumentError("--out is required");
+  if (expression != "none" && expression != "full" && expression != "fork") {
+    return absl::InvalidArgumentError("--expression: '" + expression + "', must be none, full or fork");
+  }
+  const int t = options.uv_resolution;
+  if (t < 8 || t > 1024 || (t & (t - 1)) != 0) {
+    return absl::InvalidArgumentError(absl::StrFormat("--uv-resolution: %d, must be a power of two in [8, 1024]", t));
+  }
+  const std::string bytes =
+      RandomNeuralWeights({.resolution = t, .expression = expression, .fork_resolution = std::min(64, t / 2),
+                           .seed = options.seed});
+  std::FILE* f = std::fopen(options.out_path.c_str(), "wb");
+  if (f == nullptr) return absl::NotFoundError("--out: cannot open '" + options.out_path + "'");
+  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (std::fclose(f) != 0 || !ok) return absl::DataLossError("--out: write failed for '" + options.out_path + "'");
+  return absl::OkStatus();
 }
 
 }  // namespace gaia

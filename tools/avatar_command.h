@@ -1,8 +1,9 @@
 // File: avatar_command.h
 //
-// gaia-tool's avatar commands (procedural generator, fast pipeline):
+// gaia-tool's avatar commands (procedural or neural generator, fast pipeline):
 //
-//   gaia-tool render --head-model procedural|FILE.npz --seed S [--params PARAMS.json]
+//   gaia-tool render --head-model procedural|FILE.npz [--generator neural --weights W.safetensors]
+//                    --seed S [--params PARAMS.json]
 //                    [--camera CAM.json | --yaw Y --pitch P --radius R] [--resolution R]
 //                    [--uv-resolution T] [--nearest-blendweight] [--background r,g,b] --out x.png
 //   gaia-tool export-ply --head-model ... --seed S [--params PARAMS.json] [--uv-resolution T] --out x.ply
@@ -24,6 +25,8 @@ inline constexpr int kMaxImageResolution = 4096;
 
 struct AvatarCommandOptions {
   std::string head_model = "procedural";
+  std::string generator = "procedural";  // or "neural" with `weights`
+  std::string weights;
   uint64_t seed = 0;
   std::string params_path;        // FLAME parameters JSON; empty = neutral
   std::string camera_path;        // camera JSON; empty = orbit
@@ -42,5 +45,8 @@ absl::Status ValidateAvatarCommandOptions(const AvatarCommandOptions& options);
 absl::Status RunAvatarRender(const AvatarCommandOptions& options);
 absl::Status RunAvatarExportPly(const AvatarCommandOptions& options);
 absl::Status RunAvatarSheet(const AvatarCommandOptions& options);
+// Writes a random-weight neural generator file (core/generator/neural/random_weights.h) at
+// T = uv_resolution with `expression` none|full|fork.
+absl::Status RunRandomWeights(const AvatarCommandOptions& options, const std::string& expression);
 
 }  // namespace gaia

@@ -1,10 +1,12 @@
 // File: avatar_scene.h
 //
 // AvatarScene: the offline tools' avatar pipeline in one object — head model, rig at UV
-// resolution T, procedural generator, a thread pool, a renderer — plus the default framing
-// (an orbit camera around the head, from its face anchors).
+// resolution T, generator (procedural, or neural from a weight file), a thread pool, a
+// renderer — plus the default framing (an orbit camera around the head, from the procedural
+// generator's face anchors, which depend on the head only).
 //
 //   ASSIGN_OR_RETURN(auto scene, AvatarScene::Create("procedural", 256));
+//   ASSIGN_OR_RETURN(auto neural, AvatarScene::Create("procedural", 256, "neural", "g.safetensors"));
 //   ASSIGN_OR_RETURN(auto identity, scene->NewIdentity({.seed = 7}));
 //   Avatar avatar = scene->Animate(identity);
 #pragma once
@@ -24,8 +26,11 @@ namespace gaia {
 
 class AvatarScene {
  public:
-  static absl::StatusOr<std::unique_ptr<AvatarScene>> Create(const std::string& head_model,
-                                                             int uv_resolution);
+  // generator: "procedural" (no weights) or "neural" (weights: a GAIA neural safetensors file
+  // whose resolution must equal uv_resolution).
+  static absl::StatusOr<std::unique_ptr<AvatarScene>> Create(const std::string& head_model, int uv_resolution,
+                                                             const std::string& generator = "procedural",
+                                                             const std::string& weights = "");
 
   absl::StatusOr<std::shared_ptr<const Identity>> NewIdentity(const IdentitySpec& spec);
   std::unique_ptr<Avatar> NewAvatar(std::shared_ptr<const Identity> identity, SkinningOptions options = {});
@@ -35,12 +40,13 @@ class AvatarScene {
   RgbImage Render(const GaussianCloud& cloud, const Camera& camera, const Vec3f& background);
 
   const AvatarRig& rig() const { return *rig_; }
-  const ProceduralGenerator& generator() const { return *generator_; }
+  const Generator& generator() const { return neural_ ? *neural_ : static_cast<const Generator&>(*generator_); }
 
  private:
   AvatarScene() = default;
   std::shared_ptr<const AvatarRig> rig_;
   std::unique_ptr<ProceduralGenerator> generator_;
+  std::unique_ptr<Generator> neural_;  // set for --generator neural
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<Renderer> renderer_;
   RenderOutput output_;

@@ -29,6 +29,9 @@
 #include "tools/render_ply_command.h"
 
 ABSL_FLAG(std::string, head_model, "procedural", "'procedural' or a converted FLAME .npz");
+ABSL_FLAG(std::string, generator, "procedural", "procedural or neural (render, export-ply, avatar-sheet)");
+ABSL_FLAG(std::string, weights, "", "neural generator weights, GAIA safetensors (docs/neural.md)");
+ABSL_FLAG(std::string, expression, "none", "random-weights: expression branch none, full or fork");
 ABSL_FLAG(std::string, params, "", "FLAME parameters JSON (mesh)");
 ABSL_FLAG(std::string, out, "", "output file");
 ABSL_FLAG(int, size, 384, "tile size in pixels (contact-sheet), 32..4096");
@@ -103,6 +106,8 @@ absl::Status RunRenderPlyCommand(const std::vector<char*>& args) {
 AvatarCommandOptions AvatarOptionsFromFlags() {
   AvatarCommandOptions o;
   o.head_model = absl::GetFlag(FLAGS_head_model);
+  o.generator = absl::GetFlag(FLAGS_generator);
+  o.weights = absl::GetFlag(FLAGS_weights);
   o.seed = absl::GetFlag(FLAGS_seed);
   o.params_path = absl::GetFlag(FLAGS_params);
   o.camera_path = absl::GetFlag(FLAGS_camera);
@@ -122,8 +127,8 @@ absl::Status Run(const std::vector<char*>& args) {
   if (args.size() >= 2 && std::string(args[1]) == "render-ply") return RunRenderPlyCommand(args);
   if (args.size() != 2) {
     return absl::InvalidArgumentError(
-        "expected one command: mesh, contact-sheet, export-head, render-ply, render, export-ply "
-        "or avatar-sheet");
+        "expected one command: mesh, contact-sheet, export-head, render-ply, render, export-ply, "
+        "avatar-sheet or random-weights");
   }
   const std::string command = args[1];
   if (command == "mesh") return RunMesh();
@@ -132,9 +137,10 @@ absl::Status Run(const std::vector<char*>& args) {
   if (command == "render") return RunAvatarRender(AvatarOptionsFromFlags());
   if (command == "export-ply") return RunAvatarExportPly(AvatarOptionsFromFlags());
   if (command == "avatar-sheet") return RunAvatarSheet(AvatarOptionsFromFlags());
+  if (command == "random-weights") return RunRandomWeights(AvatarOptionsFromFlags(), absl::GetFlag(FLAGS_expression));
   return absl::InvalidArgumentError("unknown command '" + command +
                                     "' (expected mesh, contact-sheet, export-head, render-ply, "
-                                    "render, export-ply or avatar-sheet)");
+                                    "render, export-ply, avatar-sheet or random-weights)");
 }
 
 }  // namespace
@@ -152,7 +158,9 @@ int main(int argc, char** argv) {
       "[--nearest-blendweight] [--background r,g,b] --out x.png\n"
       "gaia-tool export-ply --head-model procedural|FILE.npz --seed S [--params PARAMS.json] "
       "[--uv-resolution T] --out x.ply\n"
-      "gaia-tool avatar-sheet --kind grid|turn [--seed S] [--resolution R] --out sheet.png");
+      "gaia-tool avatar-sheet --kind grid|turn [--seed S] [--resolution R] --out sheet.png\n"
+      "  (render, export-ply, avatar-sheet: [--generator neural --weights W.safetensors])\n"
+      "gaia-tool random-weights [--uv-resolution T] [--expression none|full|fork] [--seed S] --out W.safetensors");
   std::vector<std::string> normalized = gaia::DashesToUnderscores(argc, argv);
   std::vector<char*> pointers;
   for (std::string& a : normalized) pointers.push_back(a.data());

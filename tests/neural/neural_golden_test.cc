@@ -278,7 +278,7 @@ TEST(NeuralGolden, RejectsWrongTensorsNamingThem) {
   EXPECT_THAT(error_with("", {}, {{"expression", "half"}}), HasSubstr("'expression'"));
   EXPECT_THAT(error_with("", {}, {{"expression_fork_resolution", "16"}}), HasSubstr("fork_resolution"));
   EXPECT_THAT(error_with("", {}, {{"conv_clamp", "-1"}}), HasSubstr("conv_clamp"));
-  auto g = NeuralGenerator::Load(parse(good), {.n_shape = 4});
+  auto g = NeuralGenerator::Load(parse(good), {.n_shape = 4, .backend = nullptr});
   ASSERT_TRUE(g.ok());
   IdentitySpec spec;
   spec.z = {1, 2, 3};
