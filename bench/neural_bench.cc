@@ -5,7 +5,9 @@
 //   BM_NeuralExpressionFull      expression branch per frame, a full second StyleGAN
 //   BM_NeuralExpressionFork      expression branch per frame, AGORA-style fork at 64²
 //
-// Counters: weight_MB (fp32 weights held), threads (our pool; oneDNN uses OMP_NUM_THREADS).
+// Counters: weight_MB (fp32 weights held). Our pool has 2 threads; oneDNN uses OMP_NUM_THREADS.
+// CPU time is the whole process's (all threads), so on a shared machine CPU/threads bounds
+// the uncontended wall time from below.
 #include <memory>
 #include <string>
 
@@ -28,6 +30,7 @@ void BM_NeuralIdentity(benchmark::State& state) {
   auto g = Make("none", static_cast<int>(state.range(0)));
   ThreadPool pool(2);
   IdentitySpec spec;
+  benchmark::DoNotOptimize(g->GenerateIdentity(spec, &pool));  // warm-up: workspace, oneDNN JIT
   for (auto _ : state) {
     spec.seed++;
     auto id = g->GenerateIdentity(spec, &pool);
@@ -35,7 +38,7 @@ void BM_NeuralIdentity(benchmark::State& state) {
   }
   state.counters["weight_MB"] = g->weight_bytes() / 1e6;
 }
-BENCHMARK(BM_NeuralIdentity)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NeuralIdentity)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 void ExpressionFrames(benchmark::State& state, const std::string& mode) {
   auto g = Make(mode, static_cast<int>(state.range(0)));
@@ -47,6 +50,7 @@ void ExpressionFrames(benchmark::State& state, const std::string& mode) {
   ExpressionInput in;
   in.expr = expr;
   in.pool = &pool;
+  branch->Generate(in, delta);  // warm-up
   for (auto _ : state) {
     expr[0] += 0.01f;
     branch->Generate(in, delta);
@@ -56,8 +60,8 @@ void ExpressionFrames(benchmark::State& state, const std::string& mode) {
 }
 void BM_NeuralExpressionFull(benchmark::State& state) { ExpressionFrames(state, "full"); }
 void BM_NeuralExpressionFork(benchmark::State& state) { ExpressionFrames(state, "fork"); }
-BENCHMARK(BM_NeuralExpressionFull)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_NeuralExpressionFork)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NeuralExpressionFull)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_NeuralExpressionFork)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace gaia
