@@ -35,7 +35,7 @@ absl::Status ReadPointwise(const Safetensors& st, const std::string& prefix, int
   return absl::OkStatus();
 }
 
-// out[p, 0:c] = W·img[p, 0:c] + b (one pixel, stride `stride`).
+// out[0:c] = W·in[0:c] + b for one texel (W [c, c] row-major).
 void Pointwise(const std::vector<float>& w, const std::vector<float>& b, int c, const float* in, float* out) {
   for (int o = 0; o < c; ++o) {
     float acc = 0.0f;
@@ -234,12 +234,13 @@ absl::StatusOr<GeneratedIdentity> NeuralGenerator::GenerateIdentity(const Identi
   out.beta = spec.beta;
   if (options_.n_shape > 0) out.beta.resize(options_.n_shape, 0.0f);
   const int t = resolution();
-  out.maps = AttributeMaps(t);
+  out.maps.resolution = t;
   {
     std::lock_guard<std::mutex> lock(identity_mu_);
     if (!identity_ws_) identity_ws_ = synthesis_.NewWorkspace(*backend_);
     synthesis_.Run(out.w_s.data(), nullptr, nullptr, *identity_ws_, pool);
-    std::copy_n(identity_ws_->img_out(), out.maps.values.size(), out.maps.values.begin());
+    const float* img = identity_ws_->img_out();
+    out.maps.values.assign(img, img + static_cast<size_t>(t) * t * kAttrChannels);
   }
   if (!position_conv_.empty()) {
     for (int p = 0; p < t * t; ++p) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "absl/strings/str_cat.h"
 #include "core/generator/neural/upfirdn.h"
@@ -87,6 +88,8 @@ void SynthesisLayer::Forward(const float* w, const float* x, ModulatedLayerState
 }
 
 void SynthesisLayer::Epilogue(float* y, ThreadPool* pool) const {
+  // The clamp bound is hoisted (±inf when unset) so the channel loop vectorizes.
+  const float c = conv_clamp_ ? *conv_clamp_ : std::numeric_limits<float>::infinity();
   ForChunks(pool, res_ * res_, 1024, [&](int begin, int end) {
     for (int p = begin; p < end; ++p) {
       const float noise = noise_.empty() ? 0.0f : noise_[p];
@@ -94,7 +97,7 @@ void SynthesisLayer::Epilogue(float* y, ThreadPool* pool) const {
       for (int o = 0; o < cout_; ++o) {
         float t = (v[o] + noise) + bias_[o];
         t = (t >= 0.0f ? t : t * kLreluSlope) * kLreluGain;
-        v[o] = Clamp(t, conv_clamp_);
+        v[o] = std::min(std::max(t, -c), c);
       }
     }
   });
