@@ -23,16 +23,12 @@ struct Renderer::Impl {
   }
 
   ThreadPool pool;
-  // Two sets of per-frame buffers, used alternately: rewriting the records the previous frame's
-  // raster just read on both cores ran the preprocess at 11.4 ms instead of 7.2 ms (262K splats,
-  // 2 threads), the cost of taking back cache lines both cores hold.
-  struct FrameBuffers {
-    render_internal::ProjectedSplats splats;
-    render_internal::BinScratch bin;
-    render_internal::TileLists lists;
-  };
-  FrameBuffers buffers[2];
-  int frame = 0;
+  // Per-frame buffers, reused. (The preprocess writes the records with streaming stores, so
+  // rewriting the lines the previous frame's raster read on both cores costs no ownership
+  // transfers: two alternating sets, the earlier remedy, no longer paid.)
+  render_internal::ProjectedSplats splats;
+  render_internal::BinScratch bin;
+  render_internal::TileLists lists;
   std::vector<render_internal::RasterScratch> scratch;  // one per worker
   render_internal::RasterTileFn kernel;
   const char* kernel_name;
@@ -52,8 +48,7 @@ void Renderer::Render(const GaussianCloud& cloud, const Camera& camera, const Re
   const int tiles_y = (camera.height + kTileSize - 1) / kTileSize;
   out.Resize(camera.width, camera.height, options.depth);
 
-  Impl::FrameBuffers& buf = m.buffers[m.frame++ & 1];
-  render_internal::ProjectedSplats& splats = buf.splats;
+  render_internal::ProjectedSplats& splats = m.splats;
   auto start = std::chrono::steady_clock::now();
   splats.Resize(n);
   constexpr int kChunk = 4096;
@@ -64,23 +59,23 @@ void Renderer::Render(const GaussianCloud& cloud, const Camera& camera, const Re
   stats_.preprocess_ms = MsSince(start);
 
   start = std::chrono::steady_clock::now();
-  render_internal::BinSplats(splats, n, tiles_x, tiles_y, m.pool, buf.bin, buf.lists);
+  render_internal::BinSplats(splats, n, tiles_x, tiles_y, m.pool, m.bin, m.lists);
   stats_.sort_ms = MsSince(start);
-  stats_.visible = static_cast<int64_t>(buf.bin.items.size());
-  stats_.instances = static_cast<int64_t>(buf.lists.entries.size());
+  stats_.visible = static_cast<int64_t>(m.bin.items.size());
+  stats_.instances = static_cast<int64_t>(m.lists.entries.size());
 
   // Size every worker's scratch for the longest tile list now, so which worker draws which tile
   // (dynamic scheduling) never decides whether a frame allocates.
   int64_t longest = 0;
-  for (size_t t = 0; t + 1 < buf.lists.offsets.size(); ++t) {
-    longest = std::max(longest, buf.lists.offsets[t + 1] - buf.lists.offsets[t]);
+  for (size_t t = 0; t + 1 < m.lists.offsets.size(); ++t) {
+    longest = std::max(longest, m.lists.offsets[t + 1] - m.lists.offsets[t]);
   }
   for (render_internal::RasterScratch& scratch : m.scratch) scratch.Reserve(static_cast<size_t>(longest));
 
   start = std::chrono::steady_clock::now();
   render_internal::RasterJob job;
   job.splats = &splats;
-  job.lists = &buf.lists;
+  job.lists = &m.lists;
   job.width = camera.width;
   job.height = camera.height;
   job.background = options.background;

@@ -190,15 +190,17 @@ void Transpose8(__m256 r[8]) {
   }
 }
 
-// The 16 record fields of eight splats (field-major lanes) as eight 64-byte records. Culled
-// lanes get records too: only splats in a tile list are ever read.
+// The 16 record fields of eight splats (field-major lanes) as eight 64-byte records, by
+// streaming stores: whole lines, not read first, and no other core's copy to take back (the
+// raster reads them on both cores; with cached stores the 2-thread preprocess ran at 1-thread
+// speed: 4.2 vs 2.7 ms at 262K). Culled lanes get records too: only listed splats are read.
 void StoreRecords(const F8 fields[16], SplatRecord* records) {
   static_assert(offsetof(SplatRecord, u) == 0 && offsetof(SplatRecord, pad) == 15 * sizeof(float));
   for (int half = 0; half < 2; ++half) {
     __m256 r[8];
     for (int f = 0; f < 8; ++f) r[f] = _mm256_loadu_ps(fields[8 * half + f].data());
     Transpose8(r);
-    for (int l = 0; l < 8; ++l) _mm256_store_ps(reinterpret_cast<float*>(&records[l]) + 8 * half, r[l]);
+    for (int l = 0; l < 8; ++l) _mm256_stream_ps(reinterpret_cast<float*>(&records[l]) + 8 * half, r[l]);
   }
 }
 
@@ -283,6 +285,7 @@ void PreprocessRange(const GaussianCloud& cloud, const Camera& camera, const Ren
   int i = begin;
   for (; i + 8 <= end; i += 8) PreprocessEight(cloud, k, i, out);
   for (; i < end; ++i) PreprocessOne(cloud, k, i, out);
+  _mm_sfence();  // the streamed records are visible before the pool's hand-off
 }
 
 }  // namespace gaia::render_internal
