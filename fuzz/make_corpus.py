@@ -1,0 +1,113 @@
+#!/usr/bin/python3
+"""Writes the seed corpus of the fuzz targets (fuzz/corpus/TARGET/*): small valid inputs of
+each format, so libFuzzer starts from the parsers' accepting paths. Standard library only
+(npy/npz are written by hand); requests are encoded with protoc --encode.
+
+  fuzz/make_corpus.py   (from the repository root; the output is committed)
+"""
+
+import io
+import pathlib
+import struct
+import subprocess
+import zipfile
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+CORPUS = ROOT / "fuzz" / "corpus"
+
+
+def npy(shape, values, descr="<f4"):
+    header = "{'descr': '%s', 'fortran_order': False, 'shape': (%s), }" % (
+        descr, f"{shape[0]}," if len(shape) == 1 else ", ".join(map(str, shape)))
+    header += " " * (63 - (10 + len(header)) % 64) + "\n"
+    fmt = {"<f4": "f", "<f8": "d", "<i4": "i", "<i8": "q"}[descr]
+    return b"\x93NUMPY\x01\x00" + struct.pack("<H", len(header)) + header.encode() + struct.pack(
+        "<%d%s" % (len(values), fmt), *values)
+
+
+def npz(members, compression=zipfile.ZIP_STORED):
+    out = io.BytesIO()
+    with zipfile.ZipFile(out, "w", compression) as z:
+        for name, data in members.items():
+            z.writestr(zipfile.ZipInfo(name + ".npy", date_time=(2024, 1, 1, 0, 0, 0)), data, compression)
+    return out.getvalue()
+
+
+def track_npz(frames, compression=zipfile.ZIP_STORED):
+    return npz({
+        "expr": npy((frames, 2), [0.1 * i for i in range(frames * 2)]),
+        "jaw_pose": npy((frames, 3), [0.05 * (i % 3 == 0) for i in range(frames * 3)]),
+        "eyelids": npy((frames, 2), [0.0] * (frames * 2)),
+        "shape": npy((3,), [0.5, -0.25, 0.0]),
+    }, compression)
+
+
+def ply(n, binary):
+    names = ["x", "y", "z", "f_dc_0", "f_dc_1", "f_dc_2", "opacity", "scale_0", "scale_1", "scale_2",
+             "rot_0", "rot_1", "rot_2", "rot_3"]
+    rows = [[0.01 * i, 0.02, 0.03, 0.5, 0.1, -0.2, 1.5, -4.0, -4.5, -5.0, 1.0, 0.0, 0.0, 0.0] for i in range(n)]
+    kind = "binary_little_endian" if binary else "ascii"
+    head = f"ply\nformat {kind} 1.0\nelement vertex {n}\n" + "".join(f"property float {p}\n" for p in names)
+    head += "end_header\n"
+    if binary:
+        return head.encode() + b"".join(struct.pack("<14f", *r) for r in rows)
+    return (head + "".join(" ".join(f"{v:g}" for v in r) + "\n" for r in rows)).encode()
+
+
+def splat(n):
+    return b"".join(struct.pack("<3f3f4B4B", 0.01 * i, 0.0, 0.1, 0.01, 0.01, 0.02, 200, 120, 90, 255,
+                                255, 128, 128, 128) for i in range(n))
+
+
+def encode(message, text):
+    return subprocess.run(["protoc", "--proto_path=" + str(ROOT / "proto"), "--encode=gaia.v1." + message,
+                           "gaia/v1/avatar.proto"], input=text.encode(), capture_output=True, check=True).stdout
+
+
+REQUESTS = {
+    "animate_config": (0, "AnimateRequest", 'config { identity_id: "ab" output { format: PNG width: 256 '
+                                            'jpeg_quality: 80 background: [0, 0.5, 1] } policy: LOSSLESS expr_dim: 10 '
+                                            'camera { orbit { yaw: 0.3 pitch: -0.1 radius: 1.5 } } }'),
+    "animate_frame": (0, "AnimateRequest", "frame { sequence: 7 time_code: 0.28 expr: [0.1, -0.2] eyelids: [0, 1] "
+                                           "rotation: [0, 0.1, 0] neck_pose: [0, 0, 0] jaw_pose: [0.2, 0, 0] "
+                                           "eyes_pose: [0, 0, 0, 0, 0, 0] translation: [0, 0, 0.01] }"),
+    "animate_pinhole": (0, "AnimateRequest", "frame { camera { pinhole { fx: 900 fy: 900 cx: 256 cy: 256 "
+                                             "world_to_camera: [1,0,0,0, 0,1,0,0, 0,0,1,1, 0,0,0,1] } } }"),
+    "create": (1, "CreateIdentityRequest", 'spec { generator: "procedural" seed: 3 shape: [0.5, 0, -1] '
+                                           'truncation: 0.7 }'),
+    "create_z": (1, "CreateIdentityRequest", "spec { z: [" + ", ".join(["0.1"] * 512) + "] }"),
+    "render": (2, "RenderRequest", 'identity_id: "ab" output { format: GAUSSIANS_F16 width: 64 height: 32 } '
+                                   "frame { expr: [1] camera { orbit { yaw: 1 } } }"),
+}
+
+
+def seeds():
+    yield "npy", "f32_2x3", npy((2, 3), [1, 2, 3, 4, 5, 6])
+    yield "npy", "f64_vector", npy((3,), [0.5, 1.5, -2], "<f8")
+    yield "npy", "i32_matrix", npy((2, 2), [1, 2, 3, 4], "<i4")
+    yield "npz", "stored", npz({"a": npy((2,), [1, 2]), "b": npy((1, 2), [3, 4], "<i8")})
+    yield "npz", "deflated", npz({"a": npy((4,), [1, 2, 3, 4])}, zipfile.ZIP_DEFLATED)
+    yield "track_npz", "three_frames", track_npz(3)
+    yield "track_npz", "deflated", track_npz(2, zipfile.ZIP_DEFLATED)
+    yield "ply", "binary", ply(2, True)
+    yield "ply", "ascii", ply(2, False)
+    yield "splat", "two", splat(2)
+    yield "flame_params_json", "full", (b'{"expr": [0.5, -1], "shape": [0.2], "jaw_pose": [0.25, 0, 0], '
+                                        b'"eyelids": [0.3, 0.3], "rotation": [0, 0.1, 0], "neck_pose": [0, 0, 0], '
+                                        b'"eyes_pose": [0, 0, 0, 0, 0, 0], "translation": [0, 0, 0]}')
+    yield "track_jsonl", "frames", (b'{"expr": [0.5, 1], "jaw_pose": [0.2, 0, 0], "time_code": 0, "shape": [1]}\n'
+                                    b'{"expr": [0.25], "eyelids": [0, 1], "time_code": 0.04}\n')
+    yield "track_csv", "frames", (b"time_code,expr_0,expr_1,jaw_pose_0,jaw_pose_1,jaw_pose_2,eyelids_0,eyelids_1\n"
+                                  b"0,0.5,0.25,0.2,0,0,1,0\n0.04,0.1,0,0,0,0,0,0\n")
+    for name, (kind, message, text) in REQUESTS.items():
+        yield "request", name, bytes([kind]) + encode(message, text)
+
+
+def main():
+    for target, name, data in seeds():
+        (CORPUS / target).mkdir(parents=True, exist_ok=True)
+        (CORPUS / target / name).write_bytes(data)
+
+
+if __name__ == "__main__":
+    main()
