@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <regex>
 #include <string>
@@ -29,7 +30,9 @@ class ServerProcess {
     if (pid == 0) {
       dup2(out[1], STDOUT_FILENO);
       close(out[0]);
-      std::vector<std::string> argv = {GAIA_SERVER_BINARY, "--host", "127.0.0.1", "--port", "0"};
+      // GAIA_SERVER_BINARY in the environment runs another build (the TSan one, .ci/run).
+      const char* binary = getenv("GAIA_SERVER_BINARY");
+      std::vector<std::string> argv = {binary ? binary : GAIA_SERVER_BINARY, "--host", "127.0.0.1", "--port", "0"};
       argv.insert(argv.end(), args.begin(), args.end());
       std::vector<char*> c;
       for (std::string& a : argv) c.push_back(a.data());
@@ -67,6 +70,7 @@ class ServerProcess {
 
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   int metrics_port() const { return metrics_port_; }  // −1 when off
+  pid_t pid() const { return pid_; }
   std::unique_ptr<v1::AvatarService::Stub> Stub() const {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(64 << 20);
