@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The reliability checks beyond `./gaia test` (docs/RELIABILITY.md), one per argument:
+#   fuzz  the libFuzzer targets (fuzz preset, clang) from their seed corpus, ≥ 1M executions
+#   asan  the unit and integration tests built with ASan + UBSan (debug preset); the servers,
+#         clients and tools they start are instrumented too
+#   tsan  the server's concurrency tests (multi-stream, drain, limits, faults, load) from the
+#         release build against a ThreadSanitizer gaia-server (tsan preset)
+# A sanitizer report anywhere (test process or a child) fails the check: children write their
+# reports to build/PRESET/reports/, which must stay empty. Needs the release build for tsan.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+jobs=$(nproc)
+
+# Fails when any process left a sanitizer report in `dir`.
+check_reports() {
+  local dir=$1
+  if compgen -G "$dir/*" > /dev/null; then
+    cat "$dir"/* >&2
+    echo "sanitizer reports in $dir" >&2
+    return 1
+  fi
+}
+
+fuzz() {
+  cmake --preset fuzz > /dev/null
+  cmake --build --preset fuzz -j "$jobs"
+  bash fuzz/run.sh "${GAIA_FUZZ_RUNS:-300000}"
+}
+
+asan() {
+  cmake --preset debug > /dev/null
+  cmake --build --preset debug -j "$jobs"
+  local reports=$PWD/build/debug/reports
+  rm -rf "$reports" && mkdir -p "$reports"
+  # The load test's duration is the release run's business; 20 s exercises the same paths here.
+  GAIA_LOAD_SECONDS=20 \
+  ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:abort_on_error=0" \
+  UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1" \
+    ctest --preset debug --exclude-regex "${GAIA_ASAN_EXCLUDE:-^$}"
+  check_reports "$reports"
+}
+
+tsan() {
+  cmake --preset tsan > /dev/null
+  cmake --build --preset tsan -j "$jobs"
+  local reports=$PWD/build/tsan/reports
+  rm -rf "$reports" && mkdir -p "$reports"
+  GAIA_LOAD_SECONDS=30 GAIA_SERVER_BINARY=$PWD/build/tsan/server/gaia-server \
+  TSAN_OPTIONS="log_path=$reports/tsan:halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/reliability/tsan.supp" \
+    build/release/tests/gaia_tests \
+    --gtest_filter='ServerIntegration.*:AuthIntegration.PerClient*:Faults.*:Load.*:ForeignClients.Python*'
+  check_reports "$reports"
+}
+
+for check in "$@"; do
+  case "$check" in
+    fuzz|asan|tsan) "$check" ;;
+    *) echo "usage: tests/reliability/run.sh fuzz|asan|tsan ..." >&2; exit 2 ;;
+  esac
+done
