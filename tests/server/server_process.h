@@ -30,7 +30,7 @@ class ServerProcess {
     if (pid == 0) {
       dup2(out[1], STDOUT_FILENO);
       close(out[0]);
-      // GAIA_SERVER_BINARY in the environment runs another build (the TSan one, .ci/run).
+      // GAIA_SERVER_BINARY in the environment runs another build (the TSan one: tests/reliability/run.sh).
       const char* binary = getenv("GAIA_SERVER_BINARY");
       std::vector<std::string> argv = {binary ? binary : GAIA_SERVER_BINARY, "--host", "127.0.0.1", "--port", "0"};
       argv.insert(argv.end(), args.begin(), args.end());
