@@ -59,3 +59,6 @@ add_executable(fuzz_request request_fuzz.cc ${PROJECT_SOURCE_DIR}/server/proto_c
                ${PROJECT_SOURCE_DIR}/core/generator/procedural/face_anchors.cc)
 target_link_libraries(fuzz_request PRIVATE gaia_proto)
 gaia_fuzz_link(fuzz_request)
+
+# Weight files (safetensors): the header JSON, dtypes, shapes and offsets.
+gaia_fuzz_parser(safetensors core/io/safetensors.h "ParseSafetensors(bytes)" ${PROJECT_SOURCE_DIR}/core/io/safetensors.cc)

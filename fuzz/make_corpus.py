@@ -59,6 +59,20 @@ def splat(n):
                                 255, 128, 128, 128) for i in range(n))
 
 
+def safetensors(tensors, metadata=None):
+    """tensors: name → (dtype, shape, raw bytes), laid out in order."""
+    import json
+    header, data = {}, b""
+    for name, (dtype, shape, raw) in tensors.items():
+        header[name] = {"dtype": dtype, "shape": list(shape), "data_offsets": [len(data), len(data) + len(raw)]}
+        data += raw
+    if metadata:
+        header["__metadata__"] = metadata
+    text = json.dumps(header, separators=(",", ":")).encode()
+    text += b" " * (-len(text) % 8)
+    return struct.pack("<Q", len(text)) + text + data
+
+
 def encode(message, text):
     return subprocess.run(["protoc", "--proto_path=" + str(ROOT / "proto"), "--encode=gaia.v1." + message,
                            "gaia/v1/avatar.proto"], input=text.encode(), capture_output=True, check=True).stdout
@@ -99,6 +113,11 @@ def seeds():
                                     b'{"expr": [0.25], "eyelids": [0, 1], "time_code": 0.04}\n')
     yield "track_csv", "frames", (b"time_code,expr_0,expr_1,jaw_pose_0,jaw_pose_1,jaw_pose_2,eyelids_0,eyelids_1\n"
                                   b"0,0.5,0.25,0.2,0,0,1,0\n0.04,0.1,0,0,0,0,0,0\n")
+    yield "safetensors", "f32_f16_bf16", safetensors({
+        "mapping.fc0.weight": ("F32", (2, 3), struct.pack("<6f", 1, -2, 0.5, 0, 3, -1)),
+        "mapping.fc0.bias": ("F16", (2,), struct.pack("<2e", 0.5, -1)),
+        "synthesis.b4.const": ("BF16", (1, 2), bytes([0x80, 0x3F, 0x00, 0xC0]))}, {"format": "gaia"})
+    yield "safetensors", "empty", safetensors({})
     for name, (kind, message, text) in REQUESTS.items():
         yield "request", name, bytes([kind]) + encode(message, text)
 
