@@ -33,10 +33,12 @@ asan() {
   local reports=$PWD/build/debug/reports
   rm -rf "$reports" && mkdir -p "$reports"
   # The load test's duration is the release run's business; 20 s exercises the same paths here.
+  # DeployConfig.DockerfileRuntimeStage… checks the runtime image against the NEEDED libraries of
+  # the binaries beside it: release ones only (sanitizer builds also need libasan8, c-ares, re2).
   GAIA_LOAD_SECONDS=20 \
   ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:abort_on_error=0" \
   UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1" \
-    ctest --preset debug --exclude-regex "${GAIA_ASAN_EXCLUDE:-^$}"
+    ctest --preset debug --exclude-regex "${GAIA_ASAN_EXCLUDE:-^DeployConfig\.DockerfileRuntimeStage}"
   check_reports "$reports"
 }
 
