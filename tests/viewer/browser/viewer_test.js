@@ -50,13 +50,13 @@ async function setContinuous(page, on) {
 
 // Waits until the newest frame the page sent is on the canvas.
 async function settled(page) {
-  await page.waitForFunction(() => window.gaiaViewer.lastSequence >= window.gaiaViewer.lastSent, null, { polling: 'raf' });
+  await page.waitForFunction(() => window.gaiaViewer.lastSequence >= window.gaiaViewer.lastSent, null, { polling: 50 });
 }
 
 // Waits until a frame newer than the one displayed now is on the canvas.
 async function nextFrame(page) {
   const shown = await page.evaluate(() => window.gaiaViewer.framesDisplayed);
-  await page.waitForFunction((n) => window.gaiaViewer.framesDisplayed > n, shown, { polling: 'raf' });
+  await page.waitForFunction((n) => window.gaiaViewer.framesDisplayed > n, shown, { polling: 50 });
 }
 
 // Drags the range input `selector` from its left end to `fraction` of its width with the mouse.
@@ -77,7 +77,7 @@ async function timedMove(page, id, value) {
     input.value = v;
     input.dispatchEvent(new Event('input'));
   }, [id, value]);
-  await page.waitForFunction((n) => window.gaiaViewer.latencies.length > n, samples, { polling: 'raf' });
+  await page.waitForFunction((n) => window.gaiaViewer.latencies.length > n, samples, { polling: 50 });
 }
 
 async function main() {
@@ -101,12 +101,12 @@ async function main() {
 
     await page.goto(url);
     check(await page.title() === 'GAIA viewer', 'page loaded (title "GAIA viewer")');
-    await page.waitForFunction(() => window.gaiaViewer.framesDisplayed >= 3, null, { polling: 'raf' });
+    await page.waitForFunction(() => window.gaiaViewer.framesDisplayed >= 3, null, { polling: 50 });
     check(true, 'frames stream onto the canvas');
     if (wantedResolution) {
       await page.selectOption('#resolution', wantedResolution);
       await page.waitForFunction((r) => document.getElementById('view').width === r, Number(wantedResolution),
-                                 { polling: 'raf' });
+                                 { polling: 50 });
     }
     const resolution = await page.evaluate(() => document.getElementById('view').width);
 
@@ -118,17 +118,17 @@ async function main() {
     await dragSlider(page, '#jaw', 0.95);
     const jaw = Number(await page.locator('#jaw').inputValue());
     check(jaw > 0.3, `jaw slider moved to ${jaw.toFixed(3)}`);
-    await page.waitForFunction((n) => window.gaiaViewer.latencies.length > n, movedAt, { polling: 'raf' });
+    await page.waitForFunction((n) => window.gaiaViewer.latencies.length > n, movedAt, { polling: 50 });
     await settled(page);
     const after = await canvasDigest(page);
     check(after !== before, 'the displayed image changed after the slider moved');
 
     // The FPS readout: > 0 and live (continuous streaming on).
     await setContinuous(page, true);
-    await page.waitForFunction(() => Number(document.getElementById('fps').textContent) > 0, null, { polling: 'raf' });
+    await page.waitForFunction(() => Number(document.getElementById('fps').textContent) > 0, null, { polling: 50 });
     const fps1 = Number(await page.locator('#fps').textContent());
     const shown = await page.evaluate(() => window.gaiaViewer.framesDisplayed);
-    await page.waitForFunction((n) => window.gaiaViewer.framesDisplayed >= n + 5, shown, { polling: 'raf' });
+    await page.waitForFunction((n) => window.gaiaViewer.framesDisplayed >= n + 5, shown, { polling: 50 });
     check(fps1 > 0, `FPS readout is ${fps1} > 0`);
     check(true, 'FPS readout is live (5 more frames displayed while it reads > 0)');
 
@@ -146,14 +146,14 @@ async function main() {
 
     // The buttons: play the demo track, switch to PNG, download the current avatar as a .ply.
     await page.click('#play');
-    await page.waitForFunction(() => document.getElementById('play').classList.contains('on'), null, { polling: 'raf' });
+    await page.waitForFunction(() => document.getElementById('play').classList.contains('on'), null, { polling: 50 });
     await nextFrame(page);
     const demoFirst = await canvasDigest(page);
     for (let i = 0; i < 10; ++i) await nextFrame(page);
     check(await canvasDigest(page) !== demoFirst, 'the demo track animates the avatar');
     await page.click('#play');
     await page.selectOption('#format', 'PNG');
-    await page.waitForFunction(() => window.gaiaViewer.lastFormat === 'PNG', null, { polling: 'raf' });
+    await page.waitForFunction(() => window.gaiaViewer.lastFormat === 'PNG', null, { polling: 50 });
     check(true, 'PNG frames after switching the format');
     await page.selectOption('#format', 'JPEG');
     const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
