@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "core/render/internal/transpose8.h"
 #include "core/render/sh.h"
 
 namespace gaia::render_internal {
@@ -169,25 +170,6 @@ void PreprocessOne(const GaussianCloud& cloud, const FrameConstants& k, int i, P
     for (int ch = 0; ch < 3; ++ch) rgb[ch] += basis[j] * sh[3 * j + ch];
   }
   Store(i, true, u, v, t.z(), det, opacity, math, box.x0, box.y0, box.x1, box.y1, rgb, out);
-}
-
-// In-place 8×8 transpose: afterwards r[j] holds element j of every input row.
-void Transpose8(__m256 r[8]) {
-  __m256 t[8], u[8];
-  for (int k = 0; k < 4; ++k) {
-    t[2 * k] = _mm256_unpacklo_ps(r[2 * k], r[2 * k + 1]);
-    t[2 * k + 1] = _mm256_unpackhi_ps(r[2 * k], r[2 * k + 1]);
-  }
-  for (int k = 0; k < 2; ++k) {
-    u[4 * k] = _mm256_shuffle_ps(t[4 * k], t[4 * k + 2], 0x44);
-    u[4 * k + 1] = _mm256_shuffle_ps(t[4 * k], t[4 * k + 2], 0xEE);
-    u[4 * k + 2] = _mm256_shuffle_ps(t[4 * k + 1], t[4 * k + 3], 0x44);
-    u[4 * k + 3] = _mm256_shuffle_ps(t[4 * k + 1], t[4 * k + 3], 0xEE);
-  }
-  for (int k = 0; k < 4; ++k) {
-    r[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
-    r[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
-  }
 }
 
 // The 16 record fields of eight splats (field-major lanes) as eight 64-byte records, by

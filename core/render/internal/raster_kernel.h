@@ -11,6 +11,7 @@
 #include <cstddef>
 
 #include "core/render/internal/raster.h"
+#include "core/render/internal/transpose8.h"
 
 namespace gaia::render_internal {
 
@@ -32,27 +33,6 @@ enum TileField { kU, kV, kA, kB, kC, kLevel, kLogO, kR, kG, kBl, kZ, kInvA, kDet
 static_assert(offsetof(SplatRecord, conic_a) == kA * sizeof(float) && offsetof(SplatRecord, level) == kLevel * sizeof(float) &&
               offsetof(SplatRecord, r) == kR * sizeof(float) && offsetof(SplatRecord, depth) == kZ * sizeof(float) &&
               offsetof(SplatRecord, det) == kDet * sizeof(float) && offsetof(SplatRecord, y_hi) == kYHi * sizeof(float));
-
-// In-place 8×8 transpose: afterwards r[j] holds element j of every input row. (A template so
-// each kernel's translation unit instantiates its own copy under its own target options.)
-template <class S>
-void Transpose8(__m256 r[8]) {
-  __m256 t[8], u[8];
-  for (int k = 0; k < 4; ++k) {
-    t[2 * k] = _mm256_unpacklo_ps(r[2 * k], r[2 * k + 1]);
-    t[2 * k + 1] = _mm256_unpackhi_ps(r[2 * k], r[2 * k + 1]);
-  }
-  for (int k = 0; k < 2; ++k) {
-    u[4 * k] = _mm256_shuffle_ps(t[4 * k], t[4 * k + 2], 0x44);
-    u[4 * k + 1] = _mm256_shuffle_ps(t[4 * k], t[4 * k + 2], 0xEE);
-    u[4 * k + 2] = _mm256_shuffle_ps(t[4 * k + 1], t[4 * k + 3], 0x44);
-    u[4 * k + 3] = _mm256_shuffle_ps(t[4 * k + 1], t[4 * k + 3], 0xEE);
-  }
-  for (int k = 0; k < 4; ++k) {
-    r[k] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x20);
-    r[k + 4] = _mm256_permute2f128_ps(u[k], u[k + 4], 0x31);
-  }
-}
 
 // Gathers entries [begin, end) of the tile's list of n splats into the tile SoA (the tile fields
 // are the record's first 15 floats, in order: eight records at a time by two 8×8 transposes);
@@ -76,7 +56,7 @@ void GatherRange(const RasterJob& job, int tile, RasterScratch& scratch, int beg
       for (int l = 0; l < 8; ++l) {
         r[l] = _mm256_load_ps(reinterpret_cast<const float*>(&records[entries[k + l]]) + 8 * half);
       }
-      Transpose8<S>(r);
+      Transpose8(r);
       for (int f = 0; f < 8 && 8 * half + f < kNumTileFields; ++f) _mm256_storeu_ps(&t[8 * half + f][k], r[f]);
     }
   }
