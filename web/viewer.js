@@ -157,16 +157,27 @@ function onEvent(event) {
   }
 }
 
-async function onImage(buffer) {
+// Frames decode concurrently but are drawn in arrival order: createImageBitmap may finish a later
+// frame first, and drawing in completion order could leave an older frame on the canvas for good
+// once the controls stop moving. A frame that fails to decode or draw is reported and skipped.
+let drawn = Promise.resolve();
+
+function onImage(buffer) {
   const info = pendingInfo;
   pendingInfo = null;
   if (!info) return;
   const type = info.format === 'PNG' ? 'image/png' : 'image/jpeg';
-  const bitmap = await createImageBitmap(new Blob([buffer], { type }));
-  if (canvas.width !== bitmap.width) { canvas.width = bitmap.width; canvas.height = bitmap.height; }
-  context2d.drawImage(bitmap, 0, 0);
-  bitmap.close();
-  displayed(info);
+  const decoded = createImageBitmap(new Blob([buffer], { type }));
+  drawn = drawn.then(() => decoded).then((bitmap) => {
+    if (canvas.width !== bitmap.width) { canvas.width = bitmap.width; canvas.height = bitmap.height; }
+    context2d.drawImage(bitmap, 0, 0);
+    bitmap.close();
+    displayed(info);
+  }).catch((e) => {
+    viewer.errors.push(`frame ${info.sequence}: ${e.message || e}`);
+    setStatus(`error: frame ${info.sequence} did not decode (${e.message || e})`, true);
+    if ($('live').checked || demo) sendFrame();
+  });
 }
 
 function displayed(info) {

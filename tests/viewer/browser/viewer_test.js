@@ -10,7 +10,10 @@
 // with continuous streaming on (default) or off, and prints "latency_ms median=… p95=…
 // samples=N resolution=R …" and the server's share (socket receipt → frame sent) as
 // "server_ms median=… p95=…"; writes the screenshot; prints
-// "viewer_test: ok" last. Exits 1 naming the failed check.
+// "viewer_test: ok" last. Every step is logged with its start time; a step that does not finish
+// within kStepTimeoutMs (a hang guard, not a speed limit: each takes well under a second on an idle
+// machine) fails the run naming the step and printing the page's state. Exits 1 naming the
+// failed check or step.
 'use strict';
 
 const { chromium } = require('playwright-core');
@@ -20,6 +23,27 @@ function option(name, fallback) {
   if (i >= 0 && i + 1 < process.argv.length) return process.argv[i + 1];
   if (fallback === undefined) throw new Error(`missing --${name}`);
   return fallback;
+}
+
+const kStepTimeoutMs = 120000;
+const startedAt = Date.now();
+let currentStep = 'launch chromium';
+
+function step(name) {
+  currentStep = name;
+  console.log(`[${((Date.now() - startedAt) / 1000).toFixed(1)} s] step: ${name}`);
+}
+
+// What the page knows, for a failure message.
+async function pageState(page) {
+  return page.evaluate(() => {
+    const v = window.gaiaViewer || {};
+    return JSON.stringify({
+      framesDisplayed: v.framesDisplayed, lastSequence: v.lastSequence, lastSent: v.lastSent, streaming: v.streaming,
+      latencies: (v.latencies || []).length, errors: v.errors, lastFormat: v.lastFormat,
+      status: document.getElementById('status')?.textContent, live: document.getElementById('live')?.checked,
+    });
+  }, null, { timeout: 5000 }).catch((e) => `unavailable (${e.message})`);
 }
 
 function check(ok, what) {
@@ -94,16 +118,19 @@ async function main() {
   });
   try {
     const page = context.pages()[0] || await context.newPage();
-    page.setDefaultTimeout(0);  // no wall-clock limits: ctest's own timeout is the backstop
+    page.setDefaultTimeout(kStepTimeoutMs);
     const errors = [];
     page.on('pageerror', (e) => errors.push(String(e)));
     page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
 
+    step('load the page');
     await page.goto(url);
     check(await page.title() === 'GAIA viewer', 'page loaded (title "GAIA viewer")');
+    step('wait for 3 streamed frames');
     await page.waitForFunction(() => window.gaiaViewer.framesDisplayed >= 3, null, { polling: 50 });
     check(true, 'frames stream onto the canvas');
     if (wantedResolution) {
+      step(`switch to ${wantedResolution}²`);
       await page.selectOption('#resolution', wantedResolution);
       await page.waitForFunction((r) => document.getElementById('view').width === r, Number(wantedResolution),
                                  { polling: 50 });
@@ -111,19 +138,23 @@ async function main() {
     const resolution = await page.evaluate(() => document.getElementById('view').width);
 
     // Move the jaw slider with the mouse; the canvas must show a different image.
+    step('continuous streaming off, wait for the newest frame');
     await setContinuous(page, false);
     await settled(page);
     const before = await canvasDigest(page);
     const movedAt = await page.evaluate(() => window.gaiaViewer.latencies.length);
+    step('drag the jaw slider');
     await dragSlider(page, '#jaw', 0.95);
     const jaw = Number(await page.locator('#jaw').inputValue());
     check(jaw > 0.3, `jaw slider moved to ${jaw.toFixed(3)}`);
+    step('wait for the frame reflecting the drag, then the newest');
     await page.waitForFunction((n) => window.gaiaViewer.latencies.length > n, movedAt, { polling: 50 });
     await settled(page);
     const after = await canvasDigest(page);
     check(after !== before, 'the displayed image changed after the slider moved');
 
     // The FPS readout: > 0 and live (continuous streaming on).
+    step('continuous streaming on, wait for FPS > 0 and 5 more frames');
     await setContinuous(page, true);
     await page.waitForFunction(() => Number(document.getElementById('fps').textContent) > 0, null, { polling: 50 });
     const fps1 = Number(await page.locator('#fps').textContent());
@@ -133,6 +164,7 @@ async function main() {
     check(true, 'FPS readout is live (5 more frames displayed while it reads > 0)');
 
     // Interaction latency over `samples` slider moves.
+    step(`${samples} timed slider moves`);
     await setContinuous(page, continuous);
     await page.evaluate(() => { window.gaiaViewer.latencies.length = 0; window.gaiaViewer.serverMs.length = 0; });
     for (let i = 0; i < samples; ++i) await timedMove(page, 'expr-1', i % 2 ? 2.5 : -1.5);
@@ -145,16 +177,19 @@ async function main() {
     await setContinuous(page, true);
 
     // The buttons: play the demo track, switch to PNG, download the current avatar as a .ply.
+    step('play the demo track, wait for 11 frames');
     await page.click('#play');
     await page.waitForFunction(() => document.getElementById('play').classList.contains('on'), null, { polling: 50 });
     await nextFrame(page);
     const demoFirst = await canvasDigest(page);
     for (let i = 0; i < 10; ++i) await nextFrame(page);
     check(await canvasDigest(page) !== demoFirst, 'the demo track animates the avatar');
+    step('stop the demo, switch to PNG');
     await page.click('#play');
     await page.selectOption('#format', 'PNG');
     await page.waitForFunction(() => window.gaiaViewer.lastFormat === 'PNG', null, { polling: 50 });
     check(true, 'PNG frames after switching the format');
+    step('switch to JPEG, download the .ply');
     await page.selectOption('#format', 'JPEG');
     const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download')]);
     const ply = require('fs').readFileSync(await download.path());
@@ -163,6 +198,7 @@ async function main() {
           `Download .ply gives a 3DGS .ply (${download.suggestedFilename()}, ${ply.length} bytes)`);
 
     // A pleasant pose for the screenshot.
+    step('pose and screenshot');
     for (const [id, v] of [['expr-1', 1.2], ['expr-3', 0.8], ['jaw', 0.12], ['head-yaw', 0.25], ['gaze-yaw', 0.15]]) {
       await timedMove(page, id, v);
     }
@@ -171,6 +207,9 @@ async function main() {
     check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
     check((await page.evaluate(() => window.gaiaViewer.errors)).length === 0, 'no error events from the server');
     console.log('viewer_test: ok');
+  } catch (e) {
+    const page = context.pages()[0];
+    throw new Error(`in step "${currentStep}": ${e.message}\npage state: ${page ? await pageState(page) : 'no page'}`);
   } finally {
     await context.close();
   }
