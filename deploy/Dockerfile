@@ -23,7 +23,9 @@ RUN apt-get update -q \
 COPY --from=build /out/ /usr/local/bin/
 USER 10001
 VOLUME ["/var/lib/gaia"]
-EXPOSE 50051 9464
+# 50051 gRPC, 9464 /metrics, 8080 the browser viewer (off unless run with `--http-port 8080`;
+# docs/viewer.md; the server refuses it together with --auth-tokens).
+EXPOSE 50051 9464 8080
 HEALTHCHECK --interval=10s --timeout=3s --start-period=20s \
   CMD ["/usr/local/bin/gaia-healthcheck", "--addr", "127.0.0.1:50051", "--service", "gaia.v1.AvatarService"]
 STOPSIGNAL SIGTERM

@@ -5,8 +5,11 @@ services:
       context: ..
       dockerfile: deploy/Dockerfile
     image: gaia-server:latest
+    # Appended to the image's entrypoint: the browser viewer (docs/viewer.md) on :8080.
+    command: ["--http-port", "8080"]
     ports:
       - "50051:50051"
+      - "8080:8080"
     volumes:
       - gaia-data:/var/lib/gaia
     stop_signal: SIGTERM
