@@ -4,9 +4,11 @@
 #   asan  the unit and integration tests built with ASan + UBSan (debug preset); the servers,
 #         clients and tools they start are instrumented too
 #   tsan  the server's concurrency tests (multi-stream, drain, limits, faults, load) from the
-#         release build against a ThreadSanitizer gaia-server (tsan preset)
-# A sanitizer report anywhere (test process or a child) fails the check: children write their
-# reports to build/PRESET/reports/, which must stay empty. Needs the release build for tsan.
+#         release build against a ThreadSanitizer gaia-server (tsan preset), reports triaged
+# asan: a sanitizer report anywhere (test process or a child) fails the check: children write
+# their reports to build/debug/reports/, which must stay empty. tsan: a report in which gaia's
+# code is a racing party fails it (tests/reliability/tsan_triage.py; reports wholly inside the
+# uninstrumented gRPC are counted, not judged). Needs the release build for tsan.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 jobs=$(nproc)
@@ -47,11 +49,18 @@ tsan() {
   cmake --build --preset tsan -j "$jobs"
   local reports=$PWD/build/tsan/reports
   rm -rf "$reports" && mkdir -p "$reports"
+  # Servers keep running and keep their exit status (exitcode=0) past a report; the triage then
+  # fails the check on any report in which gaia's code is a racing party (tsan_triage.py).
   GAIA_LOAD_SECONDS=30 GAIA_SERVER_BINARY=$PWD/build/tsan/server/gaia-server \
-  TSAN_OPTIONS="log_path=$reports/tsan:halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/reliability/tsan.supp" \
+  # Not run here: the bit-for-bit comparison with the in-process (release, -O3) pipeline, and the
+  # cache-pressure RSS bound (TSan's shadow memory and free quarantine); both run in ./gaia test.
+  local rc=0
+  TSAN_OPTIONS="log_path=$reports/tsan:halt_on_error=0:exitcode=0:history_size=7:second_deadlock_stack=1:suppressions=$PWD/tests/reliability/tsan.supp" \
     build/release/tests/gaia_tests \
-    --gtest_filter='ServerIntegration.*:AuthIntegration.PerClient*:Faults.*:Load.*:ForeignClients.Python*'
-  check_reports "$reports"
+    --gtest_filter='ServerIntegration.*:AuthIntegration.PerClient*:Faults.*:Load.*:ForeignClients.Python*-ServerIntegration.GaussianBuffersMatchTheInProcessPipelineBitForBit:Faults.CachePressure*' \
+    || rc=$?
+  /usr/bin/python3 tests/reliability/tsan_triage.py "$reports" "$PWD" || rc=1
+  return "$rc"
 }
 
 for check in "$@"; do

@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""Judges ThreadSanitizer reports of the TSan gaia-server (tests/reliability/run.sh tsan).
+
+    tsan_triage.py REPORT_DIR REPO_ROOT
+
+Debian's gRPC is not instrumented: TSan sees its threads only through the interceptors it calls
+(memcpy, malloc, recvmsg, ...) and not the synchronisation inside it, so every hand-off through
+gRPC looks like a race: between gRPC's own threads, and between gaia's threads and gRPC's (a
+response filled on the executor and destroyed by gRPC after Finish; a reactor made on one gRPC
+thread and finished on another). Those cannot be judged here. A data race is a FINDING when
+both racing accesses are made by gaia's hand-written code (the first frame of each access stack
+that is not the sanitizer, the C++ standard library or Abseil's inline headers lies under
+REPO_ROOT, outside its build/ tree of generated code) and at least one of the two threads is
+gaia's (main, or created from gaia's code: the executor, thread pools): that is the shape of a
+missing lock between gaia's own threads and its callbacks, whose locks TSan does see. Any other
+kind of report (lock-order inversion, use after free, thread leak, ...) is a finding when any
+frame is gaia's. Everything else is counted, grouped by the owning frames, and summarised.
+Not covered: a race between two gRPC threads both running gaia callbacks (gRPC serialises a
+reactor's callbacks, through the synchronisation TSan cannot see).
+
+Exit status: 0 without findings, 1 with (each printed in full), 2 on bad usage.
+"""
+import collections
+import pathlib
+import re
+import sys
+
+FRAME = re.compile(r"^\s+#\d+ (?P<function>.*?) (?P<file>\S+) \((?P<module>[^)]*)\)$")
+ACCESS = re.compile(r"^  (Previous )?(atomic |Atomic )?(read|write|Read|Write) of size \d+ at \S+ by (?P<thread>main thread|thread T\d+)")
+THREAD = re.compile(r"^  Thread (?P<thread>T\d+) .*created by")
+PASS_THROUGH = ("/usr/include/c++/", "/usr/include/x86_64-linux-gnu/c++/", "/usr/include/absl/", "libsanitizer/",
+                "libtsan.so")
+
+
+def stacks(report):
+    """[(header line, [frames])] for each stack of one report."""
+    result, current, header = [], None, ""
+    for line in report.splitlines():
+        frame = FRAME.match(line)
+        if frame:
+            if current is None:
+                current = []
+                result.append((header, current))
+            current.append(frame.groupdict())
+        else:
+            current = None
+            header = line
+    return result
+
+
+def owner(frames):
+    """The first frame that is not a pass-through (sanitizer, std::, absl inline headers)."""
+    for f in frames:
+        where = f["file"] + " " + f["module"]
+        if any(p in where for p in PASS_THROUGH) or f["function"].startswith(("std::", "__gnu_cxx::")):
+            continue
+        return f
+    return frames[0] if frames else None
+
+
+def in_repo(frame, root):
+    return frame is not None and frame["file"].startswith(root) and "/usr/include/" not in frame["file"]
+
+
+def hand_written(frame, root):
+    return in_repo(frame, root) and not frame["file"].startswith(root + "build/")
+
+
+def judge(report, root):
+    """(is_finding, group name) for one report."""
+    kind = re.search(r"WARNING: ThreadSanitizer: (.*?) \(pid", report)
+    kind = kind.group(1) if kind else "unknown"
+    all_stacks = stacks(report)
+    if not kind.startswith("data race"):
+        return any(hand_written(f, root) for _, frames in all_stacks for f in frames), kind
+    gaia_threads = {"main thread"} | {
+        "thread " + THREAD.match(h).group("thread")
+        for h, frames in all_stacks if THREAD.match(h) and any(in_repo(f, root) for f in frames)}
+    accesses = [(ACCESS.match(h).group("thread"), owner(frames)) for h, frames in all_stacks if ACCESS.match(h)]
+    hit = (len(accesses) == 2 and all(hand_written(o, root) for _, o in accesses) and
+           any(t in gaia_threads for t, _ in accesses))
+    names = sorted({(o["function"] if o["function"] != "<null>" else o["module"].split("+")[0])
+                    for _, o in accesses if o})
+    return hit, "data race: " + " / ".join(names)
+
+
+def main(argv):
+    if len(argv) != 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    report_dir, root = pathlib.Path(argv[1]), str(pathlib.Path(argv[2]).resolve()) + "/"
+    findings, internal = [], collections.Counter()
+    for path in sorted(report_dir.glob("*")):
+        for report in path.read_text(errors="replace").split("==================\n"):
+            if "WARNING: ThreadSanitizer" not in report:
+                continue
+            hit, group = judge(report, root)
+            if hit:
+                findings.append((path.name, report))
+            else:
+                internal[group] += 1
+    print(f"tsan_triage: {sum(internal.values())} gRPC-internal report(s), {len(findings)} finding(s)")
+    for group, n in internal.most_common():
+        print(f"  {n:4d}  {group}")
+    for name, report in findings:
+        print(f"--- FINDING in {name}:\n{report}")
+    return 1 if findings else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
