@@ -34,7 +34,8 @@ absl::StatusOr<std::unique_ptr<AvatarRuntime>> AvatarRuntime::Create(const Serve
     ASSIGN_OR_RETURN(const std::string bytes, ReadFileBytes(options.weights, "--weights"));
     auto st = ParseSafetensors({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
     if (!st.ok()) return WithPath(st.status(), options.weights);
-    auto neural = NeuralGenerator::Load(*st, {.n_shape = head->n_shape, .backend = nullptr});
+    auto neural = NeuralGenerator::Load(
+        *st, {.n_shape = head->n_shape, .backend = nullptr, .uv_displacement = nullptr, .head = head.get()});
     if (!neural.ok()) return WithPath(neural.status(), options.weights);
     rt->neural_ = std::move(*neural);
     if (rt->neural_->resolution() != options.uv_resolution) {

@@ -20,7 +20,10 @@ absl::StatusOr<std::unique_ptr<AvatarScene>> AvatarScene::Create(const std::stri
   ASSIGN_OR_RETURN(auto head, LoadHeadModel(head_model));
   std::unique_ptr<AvatarScene> scene(new AvatarScene());
   if (generator == "neural") {
-    ASSIGN_OR_RETURN(scene->neural_, LoadNeuralGenerator(weights, {.n_shape = head->n_shape, .backend = nullptr}));
+    ASSIGN_OR_RETURN(scene->neural_, LoadNeuralGenerator(weights, {.n_shape = head->n_shape,
+                                                                   .backend = nullptr,
+                                                                   .uv_displacement = nullptr,
+                                                                   .head = head.get()}));
     if (scene->neural_->resolution() != uv_resolution) {
       return absl::InvalidArgumentError(absl::StrFormat("--uv-resolution: %d, but the weights write %d² maps",
                                                         uv_resolution, scene->neural_->resolution()));

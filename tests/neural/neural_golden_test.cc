@@ -14,6 +14,12 @@
 //   ConvertedStateDictMatchesTorch   tools/convert_stylegan_checkpoint.py on checkpoint-style
 //                           state_dicts of the reference (foreign prefix, fp16 tensors, GGHead
 //                           buffers, an unrelated key), identity-only and two-branch fork
+//   AgoraConditionedLayersMatchTorch   AGORA's condition input (bilinear resize + std
+//                           normalisation) and conv0 / conv1 at 512+3 → 512 channels, both backends
+//   AgoraMatchesTorch       AGORA's DGGHEAD generator at T=32 from a state_dict under AGORA's key
+//                           names, through `convert_stylegan_checkpoint.py --layout agora` (mask
+//                           from a .npy and from the _deform_mask buffer): the UV displacement
+//                           D(β), w_s, Ā and the masked δA, both backends; missing head rejected
 //
 // Tolerance: max|Δ| ≤ 1e-4·max|ref| per tensor.
 #include <algorithm>
@@ -23,10 +29,12 @@
 #include <string>
 #include <vector>
 
+#include "core/generator/neural/condition_maps.h"
 #include "core/generator/neural/conv_onednn.h"
 #include "core/generator/neural/neural_generator.h"
 #include "core/generator/neural/random_weights.h"
 #include "core/generator/neural/upfirdn.h"
+#include "core/generator/neural/uv_displacement.h"
 #include "core/util/parallel.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -136,7 +144,8 @@ struct E2eCase {
 
 E2eCase LoadCase(const Safetensors& weights, const Safetensors& io, std::shared_ptr<const ConvBackend> backend) {
   E2eCase c;
-  auto g = NeuralGenerator::Load(weights, {.n_shape = 0, .backend = std::move(backend)});
+  auto g = NeuralGenerator::Load(
+      weights, {.n_shape = 0, .backend = std::move(backend), .uv_displacement = nullptr, .head = nullptr});
   EXPECT_TRUE(g.ok()) << g.status();
   if (!g.ok()) return c;
   c.generator = std::move(*g);
@@ -243,6 +252,124 @@ TEST(NeuralGolden, ConvertedStateDictMatchesTorch) {
   }
 }
 
+TEST(NeuralGolden, AgoraConditionedLayersMatchTorch) {
+  const auto dir = ScratchDir();
+  ASSERT_EQ(RunReference("agora", dir), "");
+  auto weights = LoadSafetensors((dir / "agora_layers.safetensors").string());
+  auto io = LoadSafetensors((dir / "agora_layers.io.safetensors").string());
+  ASSERT_TRUE(weights.ok() && io.ok());
+  const ConditionMaps condition = MakeConditionMaps(Read(*io, "cond_layers.map").data(), 32, 3);
+  ASSERT_EQ(condition.resolutions, (std::vector<int>{4, 8, 16, 32}));
+  struct Case { const char* name; int res, up; };
+  for (const Case& c : {Case{"conv0_cond", 16, 2}, Case{"conv1_cond", 16, 1}}) {
+    const std::string name = c.name;
+    EXPECT_CLOSE(condition.at(c.res / c.up), Read(*io, name + ".cond"), name + " resized normalised condition");
+    auto layer = SynthesisLayer::Load(*weights, name, 512, c.res, c.up, {}, 3);
+    ASSERT_TRUE(layer.ok()) << layer.status();
+    const std::vector<float> x = Read(*io, name + ".x");
+    const std::vector<float> ws = Read(*io, name + ".w");
+    for (const auto& backend : Backends()) {
+      ModulatedLayerState state = layer->NewState(*backend);
+      const ConvShape s = layer->conv_shape();
+      EXPECT_EQ(s.cin, 515);
+      std::vector<float> deconv(static_cast<size_t>(s.out_h()) * s.out_w() * s.cout), fir_tmp(deconv.size());
+      std::vector<float> concat(static_cast<size_t>(s.h) * s.w * s.cin), y(static_cast<size_t>(c.res) * c.res * s.cout);
+      ThreadPool pool(2);
+      layer->Forward(ws.data(), x.data(), state, deconv.data(), fir_tmp.data(), y.data(), &pool,
+                     condition.at(c.res / c.up), concat.data());
+      EXPECT_CLOSE(y.data(), Read(*io, name + ".y"), name + " " + std::string(backend->name()) + " output");
+    }
+  }
+}
+
+absl::StatusOr<UvDisplacement> DisplacementFromIo(const Safetensors& io, int resolution) {
+  const std::vector<float> texel_f = Read(io, "texel"), tri_f = Read(io, "tri"), bary_f = Read(io, "bary");
+  const std::vector<float> v = Read(io, "v_template"), basis = Read(io, "shape_basis");
+  std::vector<int> texel(texel_f.begin(), texel_f.end());
+  std::vector<Eigen::Vector3i> tri(texel.size());
+  std::vector<Vec3f> bary(texel.size());
+  for (size_t g = 0; g < texel.size(); ++g) {
+    for (int k = 0; k < 3; ++k) {
+      tri[g][k] = static_cast<int>(tri_f[3 * g + k]);
+      bary[g][k] = bary_f[3 * g + k];
+    }
+  }
+  const int n_vertices = static_cast<int>(v.size() / 3);
+  const Points3f v_template = Eigen::Map<const Points3f>(v.data(), n_vertices, 3);
+  const MatXfR shape_basis = Eigen::Map<const MatXfR>(basis.data(), static_cast<int>(basis.size()) / (3 * n_vertices),
+                                                      3 * n_vertices);
+  return UvDisplacement::Create(resolution, texel, tri, bary, v_template, shape_basis);
+}
+
+TEST(NeuralGolden, AgoraMatchesTorch) {
+  const auto dir = ScratchDir();
+  ASSERT_EQ(RunReference("agora", dir), "");
+  const std::string converter = GAIA_PYTHON + std::string(" ") + GAIA_SOURCE_DIR + "/tools/convert_stylegan_checkpoint.py " +
+                                (dir / "agora.pt").string() + " ";
+  const std::string from_npy = (dir / "agora_npy.safetensors").string();
+  const std::string from_buffer = (dir / "agora_buffer.safetensors").string();
+  const CommandResult r = RunCommand(converter + from_npy, " --layout agora --facial-mask " + (dir / "agora_mask.npy").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("dropped: flame_lbs_model.v_template"), std::string::npos) << r.output;
+  ASSERT_EQ(RunCommand(converter + from_buffer, " --layout agora").exit_code, 0);
+  auto weights = LoadSafetensors(from_npy);
+  auto buffer_weights = LoadSafetensors(from_buffer);
+  auto io = LoadSafetensors((dir / "agora.io.safetensors").string());
+  ASSERT_TRUE(weights.ok() && buffer_weights.ok() && io.ok());
+  EXPECT_EQ(Read(*weights, "expression.facial_mask"), Read(*io, "mask"));
+  EXPECT_EQ(Read(*buffer_weights, "expression.facial_mask"), Read(*io, "mask"));
+
+  auto displacement = DisplacementFromIo(*io, 32);
+  ASSERT_TRUE(displacement.ok()) << displacement.status();
+  const std::vector<float> beta = Read(*io, "beta");
+  EXPECT_CLOSE(displacement->Compute(beta).data(), Read(*io, "displacement"), "agora UV displacement D(beta)");
+  auto shared_displacement = std::make_shared<const UvDisplacement>(*displacement);
+
+  ThreadPool pool(2);
+  for (const auto& backend : Backends()) {
+    const std::string tag = "agora " + std::string(backend->name());
+    auto g = NeuralGenerator::Load(
+        *weights, {.n_shape = 0, .backend = backend, .uv_displacement = shared_displacement, .head = nullptr});
+    ASSERT_TRUE(g.ok()) << g.status();
+    EXPECT_EQ((*g)->expression_mode(), ExpressionMode::kFork);
+    EXPECT_TRUE((*g)->agora_masked_expression());
+    IdentitySpec spec;
+    spec.z = Read(*io, "z");
+    spec.beta = beta;
+    spec.truncation = Read(*io, "psi")[0];
+    auto id = (*g)->GenerateIdentity(spec, &pool);
+    ASSERT_TRUE(id.ok()) << id.status();
+    EXPECT_CLOSE(id->w_s.data(), Read(*io, "w"), tag + " w_s");
+    EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), tag + " identity maps");
+    AttributeMaps delta;
+    RunExpression(**g, std::make_shared<const GeneratedIdentity>(*id), Read(*io, "cond"), delta, &pool);
+    EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), tag + " masked expression offsets");
+  }
+  auto no_head = NeuralGenerator::Load(*weights, {});
+  ASSERT_FALSE(no_head.ok());
+  EXPECT_THAT(std::string(no_head.status().message()), ::testing::HasSubstr("uv_displacement"));
+  // Malformed AGORA fields are named.
+  auto error_with = [&](const std::string& tensor, float value, std::map<std::string, std::string> meta) {
+    std::map<std::string, std::pair<std::vector<int64_t>, std::vector<float>>> t;
+    for (const auto& [n, info] : weights->tensors()) t[n] = {info.shape, *weights->ReadFloats(n, info.shape)};
+    if (!tensor.empty()) t[tensor].second[0] = value;
+    std::map<std::string, std::string> m = weights->metadata();
+    for (const auto& [k, v] : meta) m[k] = v;
+    const std::string bytes = SerializeSafetensors(t, m);
+    auto g = NeuralGenerator::Load(*ParseSafetensors({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}),
+                                   {.n_shape = 0, .backend = nullptr, .uv_displacement = shared_displacement,
+                                    .head = nullptr});
+    return g.ok() ? std::string("ok") : std::string(g.status().message());
+  };
+  EXPECT_EQ(error_with("", 0, {}), "ok");
+  EXPECT_THAT(error_with("expression.facial_mask", 0.5f, {}), ::testing::HasSubstr("'expression.facial_mask'[0]"));
+  EXPECT_THAT(error_with("", 0, {{"identity_style_padding", "54"}}), ::testing::HasSubstr("identity_style_padding"));
+  EXPECT_THAT(error_with("", 0, {{"condition_channels", "4"}}), ::testing::HasSubstr("condition_channels"));
+  EXPECT_THAT(error_with("", 0, {{"camera_label", "agora_frontal"}, {"camera_dim", "25"}}),
+              ::testing::HasSubstr("camera_dim 12"));
+  EXPECT_THAT(error_with("", 0, {{"expression_output", "masked"}}), ::testing::HasSubstr("'expression_output'"));
+}
+
 TEST(NeuralGolden, RejectsWrongTensorsNamingThem) {
   const std::string good = RandomNeuralWeights({.resolution = 16, .channel_base = 64, .channel_max = 16, .z_dim = 8,
                                                 .w_dim = 8, .expression = "fork", .fork_resolution = 8});
@@ -278,7 +405,8 @@ TEST(NeuralGolden, RejectsWrongTensorsNamingThem) {
   EXPECT_THAT(error_with("", {}, {{"expression", "half"}}), HasSubstr("'expression'"));
   EXPECT_THAT(error_with("", {}, {{"expression_fork_resolution", "16"}}), HasSubstr("fork_resolution"));
   EXPECT_THAT(error_with("", {}, {{"conv_clamp", "-1"}}), HasSubstr("conv_clamp"));
-  auto g = NeuralGenerator::Load(parse(good), {.n_shape = 4, .backend = nullptr});
+  auto g = NeuralGenerator::Load(parse(good),
+                                 {.n_shape = 4, .backend = nullptr, .uv_displacement = nullptr, .head = nullptr});
   ASSERT_TRUE(g.ok());
   IdentitySpec spec;
   spec.z = {1, 2, 3};

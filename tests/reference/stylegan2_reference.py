@@ -98,19 +98,28 @@ def modulated_weight(weight, styles, demodulate):
     return w
 
 
+def condition_input(cond, size):
+    """AGORA's concatenated condition (flame-and-uv-gaussians.md §3): the map resized bilinearly
+    (align_corners False, no antialias) to the layer's input size, divided by its std over C·H·W."""
+    c = F.interpolate(cond, size=size, mode='bilinear', align_corners=False)
+    return c / ((c - c.mean()).square().mean() + 1e-8).sqrt()
+
+
 class SynthesisLayer(torch.nn.Module):
-    def __init__(self, cin, cout, w_in, res, up, conv_clamp):
+    def __init__(self, cin, cout, w_in, res, up, conv_clamp, condition_nc=0):
         super().__init__()
-        self.affine = FC(w_in, cin, bias_init=1.0)
-        self.weight = torch.nn.Parameter(torch.randn(cout, cin, 3, 3))
+        self.affine = FC(w_in, cin + condition_nc, bias_init=1.0)
+        self.weight = torch.nn.Parameter(torch.randn(cout, cin + condition_nc, 3, 3))
         self.bias = torch.nn.Parameter(torch.zeros(cout))
         self.noise_strength = torch.nn.Parameter(torch.zeros([]))
         self.register_buffer('noise_const', torch.randn(res, res))
         self.register_buffer('resample_filter', resample_filter())
-        self.up, self.res, self.conv_clamp = up, res, conv_clamp
+        self.up, self.res, self.conv_clamp, self.condition_nc = up, res, conv_clamp, condition_nc
         self.trace = {}
 
-    def forward(self, x, w):
+    def forward(self, x, w, cond=None):
+        if self.condition_nc > 0:
+            x = torch.cat([x, condition_input(cond, x.shape[2:])], dim=1)
         s = self.affine(w)[0]
         wm = modulated_weight(self.weight, s, True)
         if self.up == 1:
@@ -140,19 +149,19 @@ class ToRGB(torch.nn.Module):
 
 
 class Block(torch.nn.Module):
-    def __init__(self, cin, cout, w_in, res, img_channels, conv_clamp):
+    def __init__(self, cin, cout, w_in, res, img_channels, conv_clamp, condition_nc=0):
         super().__init__()
         self.res = res
         if res == 4:
             self.const = torch.nn.Parameter(torch.randn(cout, 4, 4))
         else:
-            self.conv0 = SynthesisLayer(cin, cout, w_in, res, 2, conv_clamp)
-        self.conv1 = SynthesisLayer(cout, cout, w_in, res, 1, conv_clamp)
+            self.conv0 = SynthesisLayer(cin, cout, w_in, res, 2, conv_clamp, condition_nc)
+        self.conv1 = SynthesisLayer(cout, cout, w_in, res, 1, conv_clamp, condition_nc)
         self.torgb = ToRGB(cout, img_channels, w_in, conv_clamp)
 
-    def forward(self, x, img, w):
-        x = self.const[None] if self.res == 4 else self.conv0(x, w)
-        x = self.conv1(x, w)
+    def forward(self, x, img, w, cond=None):
+        x = self.const[None] if self.res == 4 else self.conv0(x, w, cond)
+        x = self.conv1(x, w, cond)
         y = self.torgb(x, w)
         img = y if img is None else upsample2d(img) + y
         return x, img
@@ -165,19 +174,20 @@ def channels(res, channel_base, channel_max):
 class Synthesis(torch.nn.Module):
     """Blocks first_res..resolution (first_res 4: a whole network; larger: a fork tail)."""
 
-    def __init__(self, w_in, resolution, img_channels, channel_base, channel_max, conv_clamp, first_res=4):
+    def __init__(self, w_in, resolution, img_channels, channel_base, channel_max, conv_clamp, first_res=4,
+                 condition_nc=0):
         super().__init__()
         self.resolutions = [2 ** k for k in range(int(math.log2(first_res)), int(math.log2(resolution)) + 1)]
         for res in self.resolutions:
             cin = 0 if res == 4 else channels(res // 2, channel_base, channel_max)
             setattr(self, f'b{res}', Block(cin, channels(res, channel_base, channel_max), w_in, res, img_channels,
-                                           conv_clamp))
+                                           conv_clamp, condition_nc))
 
-    def forward(self, w, x=None, img=None, stop_res=None):
+    def forward(self, w, x=None, img=None, stop_res=None, cond=None):
         for res in self.resolutions:
             if stop_res is not None and res > stop_res:
                 break
-            x, img = getattr(self, f'b{res}')(x, img, w)
+            x, img = getattr(self, f'b{res}')(x, img, w, cond)
         return x, img
 
 
@@ -237,6 +247,77 @@ class TwoBranchGenerator(torch.nn.Module):
             style = torch.cat([w, self.expression.flame_mlp(cond)], dim=1)
             _, img = self.expression.synthesis(style, x, img)
         return self.expression.zero_conv(img)
+
+
+AGORA_STYLE_PADDING = 55  # AGORA pads the backbone's styles with 55 zeros (c2_dim = 50 + 3 + 2)
+
+
+def agora_camera_label():
+    """AGORA's 12-d label at the frontal pose: [R(global pose = 0) row-major | orthographic cam zeroed]."""
+    return torch.cat([torch.eye(3).reshape(1, 9), torch.zeros(1, 3)], dim=1)
+
+
+def uv_position_map(vertices, texel, tri, bary, t):
+    """P(V): Σ_k bary_k·V[tri_k] at each bound texel, 0 elsewhere; [1, 3, T, T]."""
+    p = torch.zeros(t * t, 3, dtype=vertices.dtype)
+    p[texel] = sum(bary[:, k:k + 1] * vertices[tri[:, k]] for k in range(3))
+    return p.reshape(t, t, 3).permute(2, 0, 1)[None]
+
+
+def uv_displacement(v_template, shape_basis, beta, texel, tri, bary, t):
+    """AGORA's identity condition: P(shaped, expression-free head) − P(template), in float32 as AGORA."""
+    shaped = v_template + (beta @ shape_basis).reshape(-1, 3)
+    return uv_position_map(shaped, texel, tri, bary, t) - uv_position_map(v_template, texel, tri, bary, t)
+
+
+class AgoraGenerator(torch.nn.Module):
+    """AGORA's DGGHEAD generator as flame-and-uv-gaussians.md §3 and its source describe it, under its
+    state_dict names: backbone (mapping on the 12-d label, synthesis with the 3-channel UV
+    displacement concatenated to every conv input, styles [w | 0₅₅]), deformation_generator
+    (flame_mlp, blocks above the fork styled by [w | flame_mlp(ψ55)]), _zero_conv_position and
+    _deformation_zero_conv_position (3→3 on the position channels), _deform_mask [1, 1, T, T]."""
+
+    def __init__(self, cfg):
+        super().__init__()
+        self.cfg = cfg
+        w, t, cc = cfg['w_dim'], cfg['resolution'], cfg['condition_nc']
+        self.backbone = torch.nn.Module()
+        self.backbone.mapping = Mapping(cfg['z_dim'], 12, w, cfg['map_layers'])
+        self.backbone.synthesis = Synthesis(w + AGORA_STYLE_PADDING, t, 22, cfg['channel_base'], cfg['channel_max'],
+                                            cfg['conv_clamp'], condition_nc=cc)
+        self.deformation_generator = torch.nn.Module()
+        cond = cfg['expr_dim'] + 5
+        self.deformation_generator.flame_mlp = torch.nn.Sequential(torch.nn.Linear(cond, w), torch.nn.LeakyReLU(0.2),
+                                                                   torch.nn.Linear(w, w))
+        self.deformation_generator.synthesis = torch.nn.Module()
+        res = [2 ** k for k in range(int(math.log2(cfg['fork_resolution'])) + 1, int(math.log2(t)) + 1)]
+        self.deformation_generator.synthesis.blocks = torch.nn.ModuleList(
+            [Block(channels(r // 2, cfg['channel_base'], cfg['channel_max']),
+                   channels(r, cfg['channel_base'], cfg['channel_max']), 2 * w, r, 22, cfg['conv_clamp']) for r in res])
+        self._zero_conv_position = torch.nn.Conv2d(3, 3, 1)
+        self._deformation_zero_conv_position = torch.nn.Conv2d(3, 3, 1)
+        self.register_buffer('_deform_mask', torch.zeros(1, 1, t, t))
+
+    def identity(self, z, psi, displacement):
+        """w_s and Ā (the backbone planes with _zero_conv_position on channels 0–2); also the fork features."""
+        w = self.backbone.mapping(z, agora_camera_label(), psi)
+        styles = torch.cat([w, torch.zeros(1, AGORA_STYLE_PADDING)], dim=1)
+        x_fork, img_fork = self.backbone.synthesis(styles, stop_res=self.cfg['fork_resolution'], cond=displacement)
+        _, img = self.backbone.synthesis(styles, cond=displacement)
+        pos = self._zero_conv_position(img[:, 0:3])
+        return w, torch.cat([pos, img[:, 3:]], dim=1), (x_fork, img_fork)
+
+    def expression_offsets(self, w, cond, fork):
+        """δA as AGORA composes it: deformation planes, colour residual zeroed, ×(mask ≥ 0.5) on every
+        channel, then _deformation_zero_conv_position on channels 0–2 (so masked-out texels keep its bias)."""
+        style = torch.cat([w, self.deformation_generator.flame_mlp(cond)], dim=1)
+        x, img = fork
+        for block in self.deformation_generator.synthesis.blocks:
+            x, img = block(x, img, style)
+        d = img.clone()
+        d[:, 9:21] = 0
+        d = d * self._deform_mask
+        return torch.cat([self._deformation_zero_conv_position(d[:, 0:3]), d[:, 3:]], dim=1)
 
 
 def randomize(module, seed):

@@ -65,7 +65,9 @@ class NeuralExpressionBranch : public ExpressionBranch {
     if (gen.expression_mode() == ExpressionMode::kFork) {
       // The identity features at the fork resolution, once per stream.
       SynthesisNetwork::Workspace id_ws = gen.synthesis().NewWorkspace(gen.backend());
-      gen.synthesis().Run(identity_->w_s.data(), nullptr, nullptr, id_ws, nullptr, e_.fork_resolution);
+      const std::vector<float> styles = gen.IdentityStyles(identity_->w_s);
+      const ConditionMaps condition = gen.IdentityCondition(identity_->beta);
+      gen.synthesis().Run(styles.data(), nullptr, nullptr, id_ws, nullptr, e_.fork_resolution, &condition);
       const size_t r2 = static_cast<size_t>(e_.fork_resolution) * e_.fork_resolution;
       x_fork_.assign(id_ws.x_out(), id_ws.x_out() + r2 * gen.synthesis().channels_at(e_.fork_resolution));
       img_fork_.assign(id_ws.img_out(), id_ws.img_out() + r2 * gen.synthesis().img_channels());
@@ -98,13 +100,28 @@ class NeuralExpressionBranch : public ExpressionBranch {
     const float* img = ws_.img_out();
     ForChunks(input.pool, t * t, 4096, [&](int begin, int end) {
       for (int p = begin; p < end; ++p) {
-        Pointwise(e_.zero_conv, e_.zero_bias, kAttrChannels, img + static_cast<size_t>(p) * kAttrChannels,
-                  delta.values.data() + static_cast<size_t>(p) * kAttrChannels);
+        const float* d = img + static_cast<size_t>(p) * kAttrChannels;
+        float* out = delta.values.data() + static_cast<size_t>(p) * kAttrChannels;
+        if (gen_.agora_masked_expression()) {
+          AgoraMaskedResidual(d, e_.facial_mask[p], out);
+        } else {
+          Pointwise(e_.zero_conv, e_.zero_bias, kAttrChannels, d, out);
+        }
       }
     });
   }
 
  private:
+  // AGORA: d's colour residual zeroed, × m on every channel, then Z_p on the positions.
+  void AgoraMaskedResidual(const float* d, float m, float* out) const {
+    float masked[kAttrChannels];
+    for (int c = 0; c < kAttrChannels; ++c) {
+      masked[c] = (c >= kAttrColor && c < kAttrColor + kAttrColorChannels) ? 0.0f : d[c] * m;
+    }
+    Pointwise(e_.zero_conv, e_.zero_bias, 3, masked, out);
+    std::copy(masked + 3, masked + kAttrChannels, out + 3);
+  }
+
   const NeuralGenerator& gen_;
   std::shared_ptr<const GeneratedIdentity> identity_;
   const NeuralGenerator::Expression& e_;
@@ -131,6 +148,13 @@ absl::StatusOr<std::unique_ptr<NeuralGenerator>> NeuralGenerator::Load(const Saf
   ASSIGN_OR_RETURN(const SafetensorsTensor* fc0, st.Get("mapping.fc0.weight"));
   ASSIGN_OR_RETURN(g->camera_dim_, st.MetadataInt("camera_dim", 25, 0, 25));
   ASSIGN_OR_RETURN(g->beta_dim_, st.MetadataInt("beta_dim", 0, 0, 400));
+  const std::string label = st.MetadataString("camera_label", "eg3d");
+  if (label == "agora_frontal") {
+    if (g->camera_dim_ != 12) return Invalid("__metadata__ camera_label 'agora_frontal' needs camera_dim 12");
+    g->agora_camera_ = true;
+  } else if (label != "eg3d") {
+    return Invalid(absl::StrCat("__metadata__ 'camera_label' = '", label, "' must be eg3d or agora_frontal"));
+  }
   const bool has_embed = st.Has("mapping.embed.weight");
   const int z_dim = static_cast<int>(fc0->shape.size() == 2 ? fc0->shape[1] : 0) -
                     (has_embed && fc0->shape.size() == 2 ? static_cast<int>(fc0->shape[0]) : 0);
@@ -140,10 +164,11 @@ absl::StatusOr<std::unique_ptr<NeuralGenerator>> NeuralGenerator::Load(const Saf
     return Invalid(absl::StrCat("tensor 'mapping.embed.weight' takes c_dim ", g->mapping_.c_dim(),
                                 ", __metadata__ camera_dim + beta_dim is ", g->camera_dim_ + g->beta_dim_));
   }
-  ASSIGN_OR_RETURN(g->synthesis_, SynthesisNetwork::Load(st, "synthesis", 4, g->conv_clamp_));
-  if (g->synthesis_.w_in() != g->mapping_.w_dim()) {
-    return Invalid(absl::StrCat("synthesis styles take ", g->synthesis_.w_in(), " inputs, w_dim is ", g->mapping_.w_dim(),
-                                " (AGORA's style padding and UV-displacement inputs are not supported; docs/neural.md)"));
+  RETURN_IF_ERROR(g->LoadIdentityCondition(st));
+  ASSIGN_OR_RETURN(g->style_padding_, st.MetadataInt("identity_style_padding", 0, 0, 4096));
+  if (g->synthesis_.w_in() != g->mapping_.w_dim() + g->style_padding_) {
+    return Invalid(absl::StrCat("synthesis styles take ", g->synthesis_.w_in(), " inputs, w_dim + __metadata__ "
+                                "identity_style_padding is ", g->mapping_.w_dim() + g->style_padding_));
   }
   if (g->synthesis_.img_channels() != kAttrChannels) {
     return Invalid(absl::StrCat("synthesis writes ", g->synthesis_.img_channels(), " channels; this runtime needs ",
@@ -162,6 +187,45 @@ absl::StatusOr<std::unique_ptr<NeuralGenerator>> NeuralGenerator::Load(const Saf
   g->activation_.gghead_quaternion_permutation = permute == 1;
   RETURN_IF_ERROR(g->LoadExpression(st));
   return g;
+}
+
+absl::Status NeuralGenerator::LoadIdentityCondition(const Safetensors& st) {
+  const std::string kind = st.MetadataString("identity_condition", "none");
+  int cc = 0;
+  if (kind == "uv_displacement") {
+    ASSIGN_OR_RETURN(int64_t channels, st.MetadataInt("condition_channels", 3, 3, 3));
+    cc = static_cast<int>(channels);
+  } else if (kind != "none") {
+    return Invalid(absl::StrCat("__metadata__ 'identity_condition' = '", kind, "' must be none or uv_displacement"));
+  }
+  ASSIGN_OR_RETURN(synthesis_, SynthesisNetwork::Load(st, "synthesis", 4, conv_clamp_, cc));
+  if (cc == 0) return absl::OkStatus();
+  if (options_.uv_displacement == nullptr && options_.head != nullptr) {
+    ASSIGN_OR_RETURN(UvBindings bindings, RasterizeUvBindings(*options_.head, synthesis_.resolution()));
+    ASSIGN_OR_RETURN(UvDisplacement d, UvDisplacement::FromHead(*options_.head, bindings));
+    options_.uv_displacement = std::make_shared<const UvDisplacement>(std::move(d));
+  }
+  if (options_.uv_displacement == nullptr) {
+    return Invalid("__metadata__ identity_condition 'uv_displacement' needs the head's UV displacement (a head model "
+                   "with AGORA's template UV layout; docs/neural.md)");
+  }
+  if (options_.uv_displacement->resolution() != synthesis_.resolution()) {
+    return Invalid(absl::StrCat("the UV displacement map is ", options_.uv_displacement->resolution(), "², the weights write ",
+                                synthesis_.resolution(), "² (--uv-resolution must equal img_resolution)"));
+  }
+  return absl::OkStatus();
+}
+
+std::vector<float> NeuralGenerator::IdentityStyles(std::span<const float> w_s) const {
+  std::vector<float> styles(w_s.begin(), w_s.end());
+  styles.resize(w_s.size() + style_padding_, 0.0f);
+  return styles;
+}
+
+ConditionMaps NeuralGenerator::IdentityCondition(std::span<const float> beta) const {
+  if (synthesis_.condition_channels() == 0) return {};
+  const std::vector<float> d = options_.uv_displacement->Compute(beta);
+  return MakeConditionMaps(d.data(), synthesis_.resolution(), synthesis_.condition_channels());
 }
 
 absl::Status NeuralGenerator::LoadExpression(const Safetensors& st) {
@@ -201,7 +265,24 @@ absl::Status NeuralGenerator::LoadExpression(const Safetensors& st) {
   if (expression_.synthesis.resolution() != synthesis_.resolution() || expression_.synthesis.img_channels() != kAttrChannels) {
     return Invalid("expression synthesis must write the identity's resolution and 22 channels");
   }
-  return ReadPointwise(st, "expression.zero_conv", kAttrChannels, expression_.zero_conv, expression_.zero_bias);
+  const std::string output = st.MetadataString("expression_output", "zero_conv");
+  if (output == "zero_conv") {
+    return ReadPointwise(st, "expression.zero_conv", kAttrChannels, expression_.zero_conv, expression_.zero_bias);
+  }
+  if (output != "agora_masked") {
+    return Invalid(absl::StrCat("__metadata__ 'expression_output' = '", output, "' must be zero_conv or agora_masked"));
+  }
+  if (mode_ != ExpressionMode::kFork) return Invalid("__metadata__ expression_output 'agora_masked' needs expression 'fork'");
+  const int t = synthesis_.resolution();
+  ASSIGN_OR_RETURN(expression_.facial_mask, st.ReadFloats("expression.facial_mask", {t, t}));
+  for (size_t i = 0; i < expression_.facial_mask.size(); ++i) {
+    const float m = expression_.facial_mask[i];
+    if (m != 0.0f && m != 1.0f) {
+      return Invalid(absl::StrFormat("tensor 'expression.facial_mask'[%d] = %g: must be 0 or 1 (the converter thresholds "
+                                     "AGORA's mask at 0.5)", i, m));
+    }
+  }
+  return ReadPointwise(st, "expression.zero_conv_position", 3, expression_.zero_conv, expression_.zero_bias);
 }
 
 absl::StatusOr<GeneratedIdentity> NeuralGenerator::GenerateIdentity(const IdentitySpec& spec, ThreadPool* pool) const {
@@ -224,7 +305,11 @@ absl::StatusOr<GeneratedIdentity> NeuralGenerator::GenerateIdentity(const Identi
     return absl::InvalidArgumentError(absl::StrFormat("beta: %d values, the model has at most %d", spec.beta.size(), options_.n_shape));
   }
   std::vector<float> c(camera_dim_ + beta_dim_, 0.0f);
-  std::copy(spec.camera.begin(), spec.camera.begin() + camera_dim_, c.begin());
+  if (agora_camera_) {
+    c[0] = c[4] = c[8] = 1.0f;  // [R(0) = I₃ | orthographic cam zeroed]
+  } else {
+    std::copy(spec.camera.begin(), spec.camera.begin() + camera_dim_, c.begin());
+  }
   for (int i = 0; i < beta_dim_ && i < static_cast<int>(spec.beta.size()); ++i) c[camera_dim_ + i] = spec.beta[i];
 
   GeneratedIdentity out;
@@ -238,7 +323,9 @@ absl::StatusOr<GeneratedIdentity> NeuralGenerator::GenerateIdentity(const Identi
   {
     std::lock_guard<std::mutex> lock(identity_mu_);
     if (!identity_ws_) identity_ws_ = synthesis_.NewWorkspace(*backend_);
-    synthesis_.Run(out.w_s.data(), nullptr, nullptr, *identity_ws_, pool);
+    const std::vector<float> styles = IdentityStyles(out.w_s);
+    const ConditionMaps condition = IdentityCondition(out.beta);
+    synthesis_.Run(styles.data(), nullptr, nullptr, *identity_ws_, pool, 0, &condition);
     const float* img = identity_ws_->img_out();
     out.maps.values.assign(img, img + static_cast<size_t>(t) * t * kAttrChannels);
   }

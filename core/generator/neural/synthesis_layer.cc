@@ -27,16 +27,17 @@ absl::Status CheckResampleFilter(const Safetensors& st, const std::string& prefi
 }  // namespace
 
 absl::StatusOr<SynthesisLayer> SynthesisLayer::Load(const Safetensors& st, const std::string& prefix, int cin, int res,
-                                                    int up, std::optional<float> conv_clamp) {
+                                                    int up, std::optional<float> conv_clamp, int condition_channels) {
   SynthesisLayer l;
   l.cin_ = cin;
+  l.cc_ = condition_channels;
   l.res_ = res;
   l.up_ = up;
   l.conv_clamp_ = conv_clamp;
-  ASSIGN_OR_RETURN(l.affine_, LoadFullyConnected(st, prefix + ".affine", -1, cin, 1.0f, false));
+  ASSIGN_OR_RETURN(l.affine_, LoadFullyConnected(st, prefix + ".affine", -1, cin + condition_channels, 1.0f, false));
   ASSIGN_OR_RETURN(const SafetensorsTensor* w, st.Get(prefix + ".weight"));
   l.cout_ = w->shape.empty() ? 0 : static_cast<int>(w->shape[0]);
-  ASSIGN_OR_RETURN(l.weight_, st.ReadFloats(prefix + ".weight", {l.cout_, cin, 3, 3}));
+  ASSIGN_OR_RETURN(l.weight_, st.ReadFloats(prefix + ".weight", {l.cout_, cin + condition_channels, 3, 3}));
   ASSIGN_OR_RETURN(l.bias_, st.ReadFloats(prefix + ".bias", {l.cout_}));
   if (st.Has(prefix + ".noise_strength")) {
     ASSIGN_OR_RETURN(std::vector<float> strength, st.ReadFloats(prefix + ".noise_strength", {}));
@@ -48,12 +49,12 @@ absl::StatusOr<SynthesisLayer> SynthesisLayer::Load(const Safetensors& st, const
 }
 
 ConvShape SynthesisLayer::conv_shape() const {
-  return {up_ == 1 ? ConvKind::kConv3x3 : ConvKind::kDeconv3x3Stride2, cin_, cout_, res_ / up_, res_ / up_};
+  return {up_ == 1 ? ConvKind::kConv3x3 : ConvKind::kDeconv3x3Stride2, cin_ + cc_, cout_, res_ / up_, res_ / up_};
 }
 
 ModulatedLayerState SynthesisLayer::NewState(const ConvBackend& backend) const {
   ModulatedLayerState s;
-  s.styles.resize(cin_);
+  s.styles.resize(cin_ + cc_);
   s.weight.resize(weight_.size());
   s.conv = backend.NewExecutor(conv_shape());
   return s;
@@ -61,7 +62,7 @@ ModulatedLayerState SynthesisLayer::NewState(const ConvBackend& backend) const {
 
 void SynthesisLayer::Modulate(const float* w, ModulatedLayerState& state) const {
   affine_.Apply(w, state.styles.data());
-  const size_t per_out = static_cast<size_t>(cin_) * 9;
+  const size_t per_out = static_cast<size_t>(cin_ + cc_) * 9;
   for (int o = 0; o < cout_; ++o) {
     const float* src = weight_.data() + o * per_out;
     float* dst = state.weight.data() + o * per_out;
@@ -76,8 +77,19 @@ void SynthesisLayer::Modulate(const float* w, ModulatedLayerState& state) const 
 }
 
 void SynthesisLayer::Forward(const float* w, const float* x, ModulatedLayerState& state, float* deconv, float* fir_tmp,
-                             float* out, ThreadPool* pool) const {
+                             float* out, ThreadPool* pool, const float* condition, float* concat) const {
   Modulate(w, state);
+  if (cc_ > 0) {  // [x | Ĉ_r] per input texel
+    const int n = (res_ / up_) * (res_ / up_);
+    const int ct = cin_ + cc_;
+    ForChunks(pool, n, 1024, [&](int begin, int end) {
+      for (int p = begin; p < end; ++p) {
+        std::copy_n(x + static_cast<size_t>(p) * cin_, cin_, concat + static_cast<size_t>(p) * ct);
+        std::copy_n(condition + static_cast<size_t>(p) * cc_, cc_, concat + static_cast<size_t>(p) * ct + cin_);
+      }
+    });
+    x = concat;
+  }
   if (up_ == 1) {
     state.conv->Run(x, state.weight.data(), out, pool);
   } else {

@@ -7,6 +7,8 @@
 //     W'[o,i] = W[o,i]·s[i];  d[o] = rsqrt(Σ_{i,k} W'[o,i,k]² + 1e-8);  W'' = W'·d[o]   (demodulation)
 //     up = 1: y = conv3x3(x, W'');  up = 2: y = FIR(deconv3x3_stride2(x, W''))
 //     out = clamp(lrelu(y + noise_const·noise_strength + b)·√2, ±conv_clamp)
+//     with condition channels (AGORA's use_concat, condition_maps.h) the conv input is
+//     [x | Ĉ_r] (Cin + Cc channels, r the input resolution): affine and W take Cin + Cc
 //   ToRgbLayer
 //     s = affine(w)/√Cin;  out[o] = clamp(Σ_c W[o,c]·s[c]·x[c] + b[o], ±conv_clamp)  (1×1, no demod)
 //
@@ -36,11 +38,12 @@ struct ModulatedLayerState {
 
 class SynthesisLayer {
  public:
-  // res: output resolution; up: 1 or 2; conv_clamp: none when empty.
+  // res: output resolution; up: 1 or 2; conv_clamp: none when empty; condition_channels: Cc.
   static absl::StatusOr<SynthesisLayer> Load(const Safetensors& st, const std::string& prefix, int cin, int res, int up,
-                                             std::optional<float> conv_clamp);
+                                             std::optional<float> conv_clamp, int condition_channels = 0);
 
   int cin() const { return cin_; }
+  int condition_channels() const { return cc_; }
   int cout() const { return cout_; }
   int w_in() const { return affine_.in; }
   int res() const { return res_; }
@@ -51,16 +54,17 @@ class SynthesisLayer {
   // s and W'' (Eq. 1–3 of §1.4) into state.
   void Modulate(const float* w, ModulatedLayerState& state) const;
   // x [res/up, res/up, Cin] → out [res, res, Cout]. up = 2 uses deconv [2h+1, 2h+1, Cout] and
-  // fir_tmp [2h, 2h+1, Cout] as scratch.
+  // fir_tmp [2h, 2h+1, Cout] as scratch. With Cc > 0, `condition` is Ĉ at the input resolution
+  // [res/up, res/up, Cc] and `concat` [res/up, res/up, Cin + Cc] holds the conv input.
   void Forward(const float* w, const float* x, ModulatedLayerState& state, float* deconv, float* fir_tmp, float* out,
-               ThreadPool* pool) const;
+               ThreadPool* pool, const float* condition = nullptr, float* concat = nullptr) const;
   // noise, bias, lrelu·√2, clamp, in place on y [res, res, Cout].
   void Epilogue(float* y, ThreadPool* pool) const;
 
  private:
-  int cin_ = 0, cout_ = 0, res_ = 0, up_ = 1;
+  int cin_ = 0, cc_ = 0, cout_ = 0, res_ = 0, up_ = 1;
   FullyConnected affine_;
-  std::vector<float> weight_;  // [Cout, Cin, 3, 3]
+  std::vector<float> weight_;  // [Cout, Cin + Cc, 3, 3]
   std::vector<float> bias_;    // [Cout]
   std::vector<float> noise_;   // [res, res] = noise_const·noise_strength, or empty
   std::optional<float> conv_clamp_;
