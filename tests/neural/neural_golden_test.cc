@@ -20,6 +20,8 @@
 //                           names, through `convert_stylegan_checkpoint.py --layout agora` (mask
 //                           from a .npy and from the _deform_mask buffer): the UV displacement
 //                           D(β), w_s, Ā and the masked δA, both backends; missing head rejected
+//   AgoraDisplacementFromHeadMatchesLbsShapedMesh   D(β) from the procedural head's own UV
+//                           bindings against its LBS v_shaped at zero pose, interpolated per texel
 //
 // Tolerance: max|Δ| ≤ 1e-4·max|ref| per tensor.
 #include <algorithm>
@@ -35,6 +37,9 @@
 #include "core/generator/neural/random_weights.h"
 #include "core/generator/neural/upfirdn.h"
 #include "core/generator/neural/uv_displacement.h"
+#include "core/head/head_model_source.h"
+#include "core/head/lbs.h"
+#include "core/uv/uv_bindings.h"
 #include "core/util/parallel.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -368,6 +373,29 @@ TEST(NeuralGolden, AgoraMatchesTorch) {
   EXPECT_THAT(error_with("", 0, {{"camera_label", "agora_frontal"}, {"camera_dim", "25"}}),
               ::testing::HasSubstr("camera_dim 12"));
   EXPECT_THAT(error_with("", 0, {{"expression_output", "masked"}}), ::testing::HasSubstr("'expression_output'"));
+}
+
+TEST(NeuralGolden, AgoraDisplacementFromHeadMatchesLbsShapedMesh) {
+  auto head = LoadHeadModel("procedural");
+  ASSERT_TRUE(head.ok()) << head.status();
+  auto bindings = RasterizeUvBindings(**head, 32);
+  ASSERT_TRUE(bindings.ok()) << bindings.status();
+  auto displacement = UvDisplacement::FromHead(**head, *bindings);
+  ASSERT_TRUE(displacement.ok()) << displacement.status();
+  FlameParams params;
+  params.shape.resize((*head)->n_shape);
+  for (size_t l = 0; l < params.shape.size(); ++l) params.shape[l] = 0.8f * std::sin(1.7f * static_cast<float>(l) + 0.3f);
+  LbsEngine lbs(**head);
+  PosedHead posed;
+  lbs.Pose(params, posed);
+  std::vector<float> want(32 * 32 * 3, 0.0f);
+  for (int g = 0; g < bindings->size(); ++g) {
+    const Vec3f d = InterpolateVertices(*bindings, g, posed.v_shaped) - InterpolateVertices(*bindings, g, (*head)->v_template);
+    for (int c = 0; c < 3; ++c) want[static_cast<size_t>(bindings->texel[g]) * 3 + c] = d[c];
+  }
+  const std::vector<float> got = displacement->Compute(params.shape);
+  EXPECT_CLOSE(got.data(), want, "D(beta) vs LBS v_shaped on the procedural head");
+  EXPECT_GT(*std::max_element(want.begin(), want.end()), 1e-3f);  // β moves the head
 }
 
 TEST(NeuralGolden, RejectsWrongTensorsNamingThem) {

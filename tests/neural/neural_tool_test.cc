@@ -39,6 +39,27 @@ TEST(NeuralTool, RendersAndExportsWithRandomWeights) {
   }
 }
 
+// AGORA's layout through the tool: the golden DGGHEAD state_dict (T=32) converted with
+// --layout agora; gaia-tool builds D(β) from --head-model's own UV bindings and β.
+TEST(NeuralTool, RendersAgoraWeightsWithTheHeadsUvDisplacement) {
+  const auto dir = ScratchDir();
+  const CommandResult golden =
+      RunCommand(std::string("OMP_NUM_THREADS=2 ") + GAIA_PYTHON,
+                 std::string(GAIA_SOURCE_DIR) + "/tests/reference/stylegan2_golden.py agora --out " + dir.string());
+  ASSERT_EQ(golden.exit_code, 0) << golden.output;
+  const std::string w = (dir / "agora.safetensors").string();
+  const CommandResult convert = RunCommand(GAIA_PYTHON, std::string(GAIA_SOURCE_DIR) + "/tools/convert_stylegan_checkpoint.py " +
+                                                            (dir / "agora.pt").string() + " " + w + " --layout agora");
+  ASSERT_EQ(convert.exit_code, 0) << convert.output;
+  const std::string params = (dir / "params.json").string();
+  std::ofstream(params) << R"({"shape": [0.8, -0.5, 0.3], "expr": [0.5, -0.2], "jaw_pose": [0.1, 0, 0]})";
+  const std::string png = (dir / "agora.png").string();
+  const CommandResult r = RunTool("render --head-model procedural --generator neural --weights " + w +
+                                  " --uv-resolution 32 --resolution 64 --seed 3 --params " + params + " --out " + png);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_GT(std::filesystem::file_size(png), 100u);
+}
+
 std::string FileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
