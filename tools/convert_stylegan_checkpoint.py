@@ -32,7 +32,8 @@ What it does:
   resized bilinearly to T and thresholded at 0.5 as AGORA does) or else the state_dict's
   _deform_mask buffer; and writes AGORA's metadata (camera_label agora_frontal, c 12,
   identity_condition uv_displacement with the channel count and style padding read from the
-  shapes, expression fork / agora_masked, scale_init 3.5, no quaternion permutation).
+  shapes, expression fork / agora_masked, composition agora, scale_init 3.5, axis-angle cap π,
+  no quaternion permutation).
 Every other key is listed on stderr as dropped. Verified by tests/neural (TwoBranchMatchesTorch,
 ConvertedStateDictMatchesTorch, AgoraMatchesTorch): state_dicts of the clean-room reference under
 a foreign prefix, with fp16 tensors and GGHead-style extra buffers, and under AGORA's key names,
@@ -172,7 +173,8 @@ def convert_agora(sd, a):
             'conv_clamp': a.conv_clamp, 'identity_condition': 'uv_displacement', 'condition_channels': condition,
             'identity_style_padding': padding, 'expression': 'fork', 'expression_fork_resolution': fork,
             'expression_expr_dim': out['expression.flame_mlp.0.weight'].shape[1] - 5,
-            'expression_output': 'agora_masked', 'activation.scale_init': 3.5,
+            'expression_output': 'agora_masked', 'composition': 'agora', 'activation.scale_init': 3.5,
+            'activation.rotation_range': math.pi,
             'activation.gghead_quaternion_permutation': 0, 'source': 'convert_stylegan_checkpoint.py layout=agora'}
     return out, meta
 

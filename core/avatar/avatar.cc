@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "core/avatar/composition.h"
 #include "core/avatar/polar_rotation.h"
 #include "core/util/timing.h"
 
@@ -29,6 +30,7 @@ Avatar::Avatar(std::shared_ptr<const AvatarRig> rig, std::shared_ptr<const Ident
     : rig_(std::move(rig)),
       identity_(std::move(identity)),
       activation_(generator.activation()),
+      composition_(generator.composition()),
       options_(options),
       pool_(pool),
       branch_(generator.NewExpressionBranch(identity_->generated)),
@@ -65,6 +67,11 @@ const GaussianCloud& Avatar::Animate(const FlameParams& frame) {
   timings_.expression_ms = MsSince(start);
 
   start = Clock::now();
+  if (composition_ == Composition::kAgora) {
+    ComposeAgora();
+    timings_.lift_ms = MsSince(start);
+    return cloud_;
+  }
   LiftExpressionGaussians();
   timings_.lift_ms = MsSince(start);
 
@@ -72,6 +79,39 @@ const GaussianCloud& Avatar::Animate(const FlameParams& frame) {
   Skin(params_);
   timings_.skin_ms = MsSince(start);
   return cloud_;
+}
+
+void Avatar::ComposeAgora() {
+  const AttributeMaps& mean = identity_->generated->maps;
+  const UvBindings& b = *rig_->bindings;
+  const Points3f& v = posed_.vertices;  // skinned, eyelids and translation included
+  const Mat3f r0 = posed_.joint_world[0].topLeftCorner<3, 3>();
+  const Eigen::Quaternionf q0(r0);
+  ForChunks(pool_, b.size(), kChunk, [&](int begin, int end) {
+    float a[kAttrChannels], d[kAttrChannels];
+    for (int g = begin; g < end; ++g) {
+      SampleTaps(mean, rig_->taps[g], a);
+      SampleTaps(delta_, rig_->taps[g], d);
+      ComposeAgoraGaussian(a, d, activation_, g, lifted_);
+      const Vec3f mu = InterpolateVertices(b, g, v) + r0 * Eigen::Map<const Vec3f>(lifted_.offsets.data() + 3 * g);
+      const float* qt = lifted_.rotations.data() + 4 * g;
+      const Eigen::Quaternionf q = (q0 * Eigen::Quaternionf(qt[0], qt[1], qt[2], qt[3])).normalized();
+      float* out_q = cloud_.rotations.data() + 4 * g;
+      out_q[0] = q.w();
+      out_q[1] = q.x();
+      out_q[2] = q.y();
+      out_q[3] = q.z();
+      for (int i = 0; i < 3; ++i) {
+        cloud_.positions[3 * g + i] = mu[i];
+        cloud_.scales[3 * g + i] = lifted_.scales[3 * g + i];
+      }
+      cloud_.opacities[g] = lifted_.opacities[g];
+      const float* sh_t = lifted_.sh.data() + kShDegree1Floats * g;
+      float* sh = cloud_.sh.data() + kShDegree1Floats * g;
+      for (int i = 0; i < kShDegree1Floats; ++i) sh[i] = sh_t[i];
+      if (options_.rotate_sh) RotateShBand1(r0, sh_t, sh);
+    }
+  });
 }
 
 void Avatar::LiftExpressionGaussians() {

@@ -8,6 +8,9 @@
 //   μ_T = I'(V_T) + offset; T_g = Σ_k b_k T_v[v_k] (= Σ_j W_gj A_j); μ = T_g·[μ_T; 1] + eyelids
 //   + t; q = polar(T_g) ⊗ q_T; SH band 1 rotated by polar(T_g)                    (Eq. 10)
 //
+// With Composition::kAgora (composition.h) the lift and skinning steps are AGORA's instead: every
+// Gaussian is recomposed from I(Ā) and I(δA), μ = I'(V_posed) + R₀·offset, q = q(R₀) ⊗ q.
+//
 // → a GaussianCloud (SH degree 1) for the renderer. Gaussians outside M's reach take Ā's lifted
 // attributes from the identity unchanged, so they are bit-identical across expressions. No
 // allocation per frame once constructed. Not thread-safe: one Avatar per stream; the pool may be
@@ -53,10 +56,12 @@ class Avatar {
  private:
   void LiftExpressionGaussians();
   void Skin(const FlameParams& frame);
+  void ComposeAgora();
 
   std::shared_ptr<const AvatarRig> rig_;
   std::shared_ptr<const Identity> identity_;
   ActivationConstants activation_;
+  Composition composition_;
   SkinningOptions options_;
   ThreadPool* pool_;
   std::unique_ptr<ExpressionBranch> branch_;

@@ -5,7 +5,8 @@
 //
 //   identity branch    w_s = M(z, π, β),  Ā = B_s(w_s)      once per identity, cached (Eq. 4)
 //   expression branch  δA = B_e(w_s, ψ)                      every frame (Eq. 5)
-//   composition        A = Ā + M ⊙ δA                        by the avatar, not the generator (Eq. 6)
+//   composition        A = Ā + M ⊙ δA                        by the avatar, not the generator (Eq. 6;
+//                                                             or AGORA's rules, composition.h)
 //
 // The generator never applies M itself: the avatar reads δA only inside M (and position/scale
 // channels only inside the mouth region), so disentanglement outside M is structural.
@@ -21,6 +22,7 @@
 #include "absl/status/statusor.h"
 #include "core/avatar/activation.h"
 #include "core/avatar/attribute_maps.h"
+#include "core/avatar/composition.h"
 
 namespace gaia {
 
@@ -70,6 +72,8 @@ class Generator {
   virtual std::string_view kind() const = 0;                  // "procedural", "neural", ...
   virtual int resolution() const = 0;                         // T of the maps it writes
   virtual const ActivationConstants& activation() const = 0;
+  // How the avatar combines Ā and δA (composition.h); GAIA's Eq. 6 unless the generator says so.
+  virtual Composition composition() const { return Composition::kGaiaEq6; }
   // INVALID_ARGUMENT naming the field for a malformed spec. Deterministic: the same spec gives
   // bit-identical output on every machine and thread count.
   // `pool` (may be null) lends threads to the work.

@@ -12,7 +12,8 @@
                                           state_dict under AGORA's key names (+ a facial-mask .npy),
                                           with a synthetic UV binding and shape basis for the
                                           displacement condition; plus full-channel conditioned
-                                          conv layers (512+3 → 512)
+                                          conv layers (512+3 → 512) and AGORA's per-Gaussian
+                                          composition on random raw values
 
 Each case writes <name>.safetensors (weights + metadata) and <name>.io.safetensors (inputs and
 expected outputs, activations HWC).
@@ -24,6 +25,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+import agora_composition_reference as agora_composition
 import stylegan2_reference as ref
 
 
@@ -193,6 +195,15 @@ def agora(out):
           'w': w[0], 'maps': ref.hwc(maps), 'cond': cond[0], 'delta': ref.hwc(delta),
           'mask': g._deform_mask[0, 0]}
     ref.save_safetensors(io, os.path.join(out, 'agora.io.safetensors'))
+
+    # The per-Gaussian composition on raw values spanning the activations' ranges.
+    a = 2.0 * torch.randn(1000, 22, generator=gen)
+    d = 2.0 * torch.randn(1000, 22, generator=gen)
+    d[:10] = 0.0                                          # untouched by the branch (outside the mask)
+    expected = agora_composition.compose(a, d)
+    io = {'a': a, 'd': d}
+    io.update({k: v.float() for k, v in expected.items()})
+    ref.save_safetensors(io, os.path.join(out, 'agora_composition.io.safetensors'))
 
 
 if __name__ == '__main__':

@@ -185,6 +185,17 @@ absl::StatusOr<std::unique_ptr<NeuralGenerator>> NeuralGenerator::Load(const Saf
   g->activation_.scale_init = static_cast<float>(scale_init);
   ASSIGN_OR_RETURN(int64_t permute, st.MetadataInt("activation.gghead_quaternion_permutation", 0, 0, 1));
   g->activation_.gghead_quaternion_permutation = permute == 1;
+  ASSIGN_OR_RETURN(double rotation_range, st.MetadataDouble("activation.rotation_range", 2.0 * kPi));
+  if (!(rotation_range > 0.0 && rotation_range <= 2.0 * kPi)) {
+    return Invalid("__metadata__ 'activation.rotation_range' must be in (0, 2π]");
+  }
+  g->activation_.rotation_range = static_cast<float>(rotation_range);
+  const std::string composition = st.MetadataString("composition", "gaia");
+  if (composition == "agora") {
+    g->composition_ = Composition::kAgora;
+  } else if (composition != "gaia") {
+    return Invalid(absl::StrCat("__metadata__ 'composition' = '", composition, "' must be gaia or agora"));
+  }
   RETURN_IF_ERROR(g->LoadExpression(st));
   return g;
 }

@@ -22,6 +22,8 @@
 //   expression_output = agora_masked       δA = Z_p(m ⊙ d) with d's colour channels zeroed, m the
 //                                          facial UV mask (0/1), Z_p the 3→3 position zero conv
 //                                          (so texels outside m keep Z_p's bias); every texel written
+//   composition = agora                    the avatar composes Ā and δA by AGORA's rules (composition.h),
+//                                          with activation.rotation_range π
 //
 // Convolutions run on a ConvBackend (oneDNN by default, the reference for tests). Identities
 // are bit-identical for the same spec on a given backend and CPU ISA, for any ThreadPool size
@@ -67,6 +69,7 @@ class NeuralGenerator : public Generator {
   std::string_view kind() const override { return "neural"; }
   int resolution() const override { return synthesis_.resolution(); }
   const ActivationConstants& activation() const override { return activation_; }
+  Composition composition() const override { return composition_; }
   absl::StatusOr<GeneratedIdentity> GenerateIdentity(const IdentitySpec& spec, ThreadPool* pool) const override;
   std::unique_ptr<ExpressionBranch> NewExpressionBranch(std::shared_ptr<const GeneratedIdentity> identity) const override;
 
@@ -103,6 +106,7 @@ class NeuralGenerator : public Generator {
   NeuralGeneratorOptions options_;
   std::shared_ptr<const ConvBackend> backend_;
   ActivationConstants activation_;
+  Composition composition_ = Composition::kGaiaEq6;
   std::optional<float> conv_clamp_;
   int camera_dim_ = 0, beta_dim_ = 0, expr_dim_ = 0, style_padding_ = 0;
   bool agora_camera_ = false;
