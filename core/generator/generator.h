@@ -8,8 +8,9 @@
 //   composition        A = Ā + M ⊙ δA                        by the avatar, not the generator (Eq. 6;
 //                                                             or AGORA's rules, composition.h)
 //
-// The generator never applies M itself: the avatar reads δA only inside M (and position/scale
-// channels only inside the mouth region), so disentanglement outside M is structural.
+// Under GAIA's rules the generator never applies M itself: the avatar reads δA only inside M (and
+// position/scale channels only inside the mouth region), so disentanglement outside M is
+// structural. A generator asking for AGORA's rules masks δA with its own mask and writes every texel.
 #pragma once
 
 #include <array>
@@ -62,7 +63,7 @@ class ExpressionBranch {
  public:
   virtual ~ExpressionBranch() = default;
   // Writes δA (raw, same layout as Ā) for every channel of every texel of the face mask M;
-  // texels outside M are never read and may hold anything.
+  // texels outside M are never read and may hold anything (Composition::kAgora: every texel).
   virtual void Generate(const ExpressionInput& input, AttributeMaps& delta) = 0;
 };
 
