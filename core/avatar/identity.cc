@@ -12,7 +12,8 @@ size_t Identity::bytes() const {
   return sizeof(Identity) + sizeof(float) * (g.w_s.size() + g.beta.size() + g.maps.values.size() +
                                              lifted.offsets.size() + lifted.scales.size() +
                                              lifted.rotations.size() + lifted.opacities.size() +
-                                             lifted.sh.size());
+                                             lifted.sh.size()) +
+         (g.expression_model ? g.expression_model->bytes() : 0);
 }
 
 std::shared_ptr<const Identity> LiftIdentity(const AvatarRig& rig, const ActivationConstants& k,

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -39,11 +40,20 @@ struct IdentitySpec {
   float truncation = 0.7f;         // ψ_trunc: w = lerp(w_avg, w, truncation)
 };
 
+// Per-identity state an expression branch precomputes once (e.g. the low-rank expression model,
+// low_rank_expression.h). Held by the identity, so streams share it and caches count it.
+class ExpressionModel {
+ public:
+  virtual ~ExpressionModel() = default;
+  virtual size_t bytes() const = 0;
+};
+
 // The identity branch's output: everything per-identity a frame needs.
 struct GeneratedIdentity {
   std::vector<float> w_s;          // identity latent (neural: mapped w; procedural: trait vector)
   std::vector<float> beta;         // β, zero-padded to the head's n_shape
   AttributeMaps maps;              // Ā, raw (pre-activation) attributes
+  std::shared_ptr<const ExpressionModel> expression_model;  // null: the branch needs none
 };
 
 // One frame's input to the expression branch.
