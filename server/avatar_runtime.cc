@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "absl/strings/str_format.h"
+#include "core/generator/neural/low_rank_expression.h"
 #include "core/head/head_model_source.h"
 #include "core/io/file_bytes.h"
 #include "core/io/safetensors.h"
@@ -42,9 +43,17 @@ absl::StatusOr<std::unique_ptr<AvatarRuntime>> AvatarRuntime::Create(const Serve
                                                         options.uv_resolution, rt->neural_->resolution()));
     }
     rt->generator_ = rt->neural_.get();
+    ASSIGN_OR_RETURN(auto approx, ParseExpressionApprox(options.expression_approx, rt->neural_->expr_dim() + 5));
+    if (approx) {
+      rt->approx_ = std::make_unique<LowRankExpressionGenerator>(*rt->neural_, rt->neural_->expr_dim(), *approx);
+      rt->generator_ = rt->approx_.get();
+    }
     z_dim = rt->neural_->z_dim();
     rt->fingerprint_ = ModelFingerprint(*head, "neural:" + Sha256Hex(bytes), kNeuralGeneratorVersion, options.uv_resolution);
   } else {
+    if (options.expression_approx != "none") {
+      return absl::InvalidArgumentError("--expression-approx: '" + options.expression_approx + "' needs --generator neural");
+    }
     rt->fingerprint_ = ModelFingerprint(*head, options.generator, kProceduralGeneratorVersion, options.uv_resolution);
   }
   rt->limits_ = ServerLimits{head->n_shape, head->n_expr, z_dim, options.max_resolution, {options.generator}};

@@ -60,6 +60,7 @@ class AvatarRuntime {
   std::shared_ptr<const AvatarRig> rig_;
   std::unique_ptr<ProceduralGenerator> procedural_;
   std::unique_ptr<NeuralGenerator> neural_;  // --generator neural
+  std::unique_ptr<Generator> approx_;        // wraps neural_ for --expression-approx lowrank:K
   const Generator* generator_ = nullptr;     // the one identities come from
   std::unique_ptr<IdentityRegistry> registry_;
   std::unique_ptr<IdentityCache> cache_;

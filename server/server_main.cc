@@ -1,7 +1,7 @@
 // gaia-server: the avatar streaming service (gaia.v1.AvatarService over gRPC).
 //
 //   gaia-server [--port 50051] [--threads N] [--cache-mb MB] [--head-model procedural|FILE.npz]
-//               [--generator procedural|neural] [--weights FILE.safetensors] [--max-streams N] [--max-resolution R]
+//               [--generator procedural|neural] [--weights FILE.safetensors] [--expression-approx none|lowrank:K[:N]] [--max-streams N] [--max-resolution R]
 //               [--data-dir DIR] [--uv-resolution T] [--host ADDR] [--metrics-port P]
 //               [--tls-cert FILE --tls-key FILE] [--auth-tokens FILE] [--http-port P]
 //
@@ -35,6 +35,8 @@ ABSL_FLAG(int64_t, cache_mb, 1024, "identity cache budget in MiB");
 ABSL_FLAG(std::string, head_model, "procedural", "'procedural' or a converted FLAME .npz");
 ABSL_FLAG(std::string, generator, "procedural", "identity generator: procedural or neural (needs --weights)");
 ABSL_FLAG(std::string, weights, "", "neural generator weights, GAIA safetensors (docs/neural.md)");
+ABSL_FLAG(std::string, expression_approx, "none",
+          "neural: none, or lowrank:K[:N] (per-identity low-rank expression branch; docs/neural.md)");
 ABSL_FLAG(int, max_streams, 16, "open Animate streams at most");
 ABSL_FLAG(int, max_resolution, 2048, "largest image side");
 ABSL_FLAG(int, max_streams_per_client, 0, "open streams per client (its token, else its address); 0 = no limit");
@@ -58,6 +60,7 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   o.head_model = absl::GetFlag(FLAGS_head_model);
   o.generator = absl::GetFlag(FLAGS_generator);
   o.weights = absl::GetFlag(FLAGS_weights);
+  o.expression_approx = absl::GetFlag(FLAGS_expression_approx);
   o.max_streams = absl::GetFlag(FLAGS_max_streams);
   o.max_resolution = absl::GetFlag(FLAGS_max_resolution);
   o.max_streams_per_client = absl::GetFlag(FLAGS_max_streams_per_client);

@@ -14,6 +14,7 @@ struct ServerOptions {
   std::string head_model = "procedural";
   std::string generator = "procedural";
   std::string weights;               // --generator neural: GAIA safetensors weights
+  std::string expression_approx = "none";  // --generator neural: none | lowrank:K[:N]
   int max_streams = 16;
   int max_streams_per_client = 0;    // 0 = no per-client limit (client = token, else peer address)
   int max_resolution = 2048;

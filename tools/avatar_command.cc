@@ -93,7 +93,8 @@ absl::Status ValidateAvatarCommandOptions(const AvatarCommandOptions& o) {
 
 absl::Status RunAvatarRender(const AvatarCommandOptions& options) {
   RETURN_IF_ERROR(ValidateAvatarCommandOptions(options));
-  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights));
+  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights,
+                                                   options.expression_approx));
   ASSIGN_OR_RETURN(const FlameParams params, FrameParams(options, *scene->rig().head));
   ASSIGN_OR_RETURN(const Camera camera, CommandCamera(options, *scene));
   ASSIGN_OR_RETURN(const Vec3f background, ParseBackground(options.background));
@@ -106,7 +107,8 @@ absl::Status RunAvatarRender(const AvatarCommandOptions& options) {
 
 absl::Status RunAvatarExportPly(const AvatarCommandOptions& options) {
   RETURN_IF_ERROR(ValidateAvatarCommandOptions(options));
-  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights));
+  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights,
+                                                   options.expression_approx));
   ASSIGN_OR_RETURN(const FlameParams params, FrameParams(options, *scene->rig().head));
   ASSIGN_OR_RETURN(auto identity, scene->NewIdentity(SpecOf(options, params)));
   SkinningOptions skinning;
@@ -117,7 +119,8 @@ absl::Status RunAvatarExportPly(const AvatarCommandOptions& options) {
 
 absl::Status RunAvatarSheet(const AvatarCommandOptions& options) {
   RETURN_IF_ERROR(ValidateAvatarCommandOptions(options));
-  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights));
+  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(options.head_model, options.uv_resolution, options.generator, options.weights,
+                                                   options.expression_approx));
   ASSIGN_OR_RETURN(const Vec3f background, ParseBackground(options.background));
   const int r = options.resolution;
   if (options.kind == "grid") {

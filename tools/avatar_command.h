@@ -27,6 +27,7 @@ struct AvatarCommandOptions {
   std::string head_model = "procedural";
   std::string generator = "procedural";  // or "neural" with `weights`
   std::string weights;
+  std::string expression_approx = "none";  // neural only: none | lowrank:K[:N]
   uint64_t seed = 0;
   std::string params_path;        // FLAME parameters JSON; empty = neutral
   std::string camera_path;        // camera JSON; empty = orbit

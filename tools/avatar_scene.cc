@@ -1,6 +1,7 @@
 #include "tools/avatar_scene.h"
 
 #include "absl/strings/str_format.h"
+#include "core/generator/neural/low_rank_expression.h"
 #include "core/generator/neural/neural_generator.h"
 #include "core/head/head_model_source.h"
 #include "core/util/status_macros.h"
@@ -9,7 +10,8 @@ namespace gaia {
 
 absl::StatusOr<std::unique_ptr<AvatarScene>> AvatarScene::Create(const std::string& head_model, int uv_resolution,
                                                                  const std::string& generator,
-                                                                 const std::string& weights) {
+                                                                 const std::string& weights,
+                                                                 const std::string& expression_approx) {
   if (generator != "procedural" && generator != "neural") {
     return absl::InvalidArgumentError("--generator: '" + generator + "', must be procedural or neural");
   }
@@ -25,6 +27,10 @@ absl::StatusOr<std::unique_ptr<AvatarScene>> AvatarScene::Create(const std::stri
       return absl::InvalidArgumentError(absl::StrFormat("--uv-resolution: %d, but the weights write %d² maps",
                                                         uv_resolution, scene->neural_->resolution()));
     }
+    ASSIGN_OR_RETURN(auto approx, ParseExpressionApprox(expression_approx, scene->neural_->expr_dim() + 5));
+    if (approx) scene->approx_ = std::make_unique<LowRankExpressionGenerator>(*scene->neural_, scene->neural_->expr_dim(), *approx);
+  } else if (expression_approx != "none") {
+    return absl::InvalidArgumentError("--expression-approx: '" + expression_approx + "' needs --generator neural");
   }
   ASSIGN_OR_RETURN(scene->rig_, BuildAvatarRig(std::move(head), uv_resolution, uv_resolution));
   scene->generator_ = std::make_unique<ProceduralGenerator>(scene->rig_);

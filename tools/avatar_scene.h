@@ -16,6 +16,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/avatar/avatar.h"
+#include "core/generator/neural/neural_generator.h"
 #include "core/generator/procedural_generator.h"
 #include "core/render/camera.h"
 #include "core/render/renderer.h"
@@ -27,10 +28,12 @@ namespace gaia {
 class AvatarScene {
  public:
   // generator: "procedural" (no weights) or "neural" (weights: a GAIA neural safetensors file
-  // whose resolution must equal uv_resolution).
+  // whose resolution must equal uv_resolution); expression_approx: "none" or, neural only,
+  // "lowrank:K[:N]" (low_rank_expression.h).
   static absl::StatusOr<std::unique_ptr<AvatarScene>> Create(const std::string& head_model, int uv_resolution,
                                                              const std::string& generator = "procedural",
-                                                             const std::string& weights = "");
+                                                             const std::string& weights = "",
+                                                             const std::string& expression_approx = "none");
 
   absl::StatusOr<std::shared_ptr<const Identity>> NewIdentity(const IdentitySpec& spec);
   std::unique_ptr<Avatar> NewAvatar(std::shared_ptr<const Identity> identity, SkinningOptions options = {});
@@ -40,13 +43,16 @@ class AvatarScene {
   RgbImage Render(const GaussianCloud& cloud, const Camera& camera, const Vec3f& background);
 
   const AvatarRig& rig() const { return *rig_; }
-  const Generator& generator() const { return neural_ ? *neural_ : static_cast<const Generator&>(*generator_); }
+  const Generator& generator() const {
+    return approx_ ? *approx_ : neural_ ? *neural_ : static_cast<const Generator&>(*generator_);
+  }
 
  private:
   AvatarScene() = default;
   std::shared_ptr<const AvatarRig> rig_;
   std::unique_ptr<ProceduralGenerator> generator_;
-  std::unique_ptr<Generator> neural_;  // set for --generator neural
+  std::unique_ptr<NeuralGenerator> neural_;  // set for --generator neural
+  std::unique_ptr<Generator> approx_;        // wraps neural_ for --expression-approx lowrank:K
   std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<Renderer> renderer_;
   RenderOutput output_;

@@ -31,6 +31,8 @@
 ABSL_FLAG(std::string, head_model, "procedural", "'procedural' or a converted FLAME .npz");
 ABSL_FLAG(std::string, generator, "procedural", "procedural or neural (render, export-ply, avatar-sheet)");
 ABSL_FLAG(std::string, weights, "", "neural generator weights, GAIA safetensors (docs/neural.md)");
+ABSL_FLAG(std::string, expression_approx, "none",
+          "neural: none, or lowrank:K[:N] (per-identity low-rank expression branch; docs/neural.md)");
 ABSL_FLAG(std::string, expression, "none", "random-weights: expression branch none, full or fork");
 ABSL_FLAG(std::string, params, "", "FLAME parameters JSON (mesh)");
 ABSL_FLAG(std::string, out, "", "output file");
@@ -108,6 +110,7 @@ AvatarCommandOptions AvatarOptionsFromFlags() {
   o.head_model = absl::GetFlag(FLAGS_head_model);
   o.generator = absl::GetFlag(FLAGS_generator);
   o.weights = absl::GetFlag(FLAGS_weights);
+  o.expression_approx = absl::GetFlag(FLAGS_expression_approx);
   o.seed = absl::GetFlag(FLAGS_seed);
   o.params_path = absl::GetFlag(FLAGS_params);
   o.camera_path = absl::GetFlag(FLAGS_camera);
