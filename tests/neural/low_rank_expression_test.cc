@@ -4,7 +4,7 @@
 //
 //   FastMatchesReference          Evaluate (chunks, 4 rows per pass, 2 threads) vs plain loops in
 //                                 double, K = 7 (a tail row) and K = 0
-//   FitIsExactForLowRankAffine    δA = a + Jψ with rank J = 6: K = 6 recovers it to 1e-5 on
+//   FitIsExactForLowRankAffine    δA = a + Jψ with rank J = 6: K = 6 recovers it to 1e-6 on
 //                                 held-out ψ; K = 3 does not (negative control)
 //   GeneratorWrapsAffineBranch    the Generator wrapper around an affine test branch: model built
 //                                 with the identity, ψ55 assembled as NeuralGenerator does, exact
@@ -130,7 +130,7 @@ TEST(LowRankExpression, FitIsExactForLowRankAffine) {
       worst = std::max(worst, RelError(got, f(x), mean));
     }
     if (k >= r) {
-      EXPECT_LE(worst, 1e-5) << "K = " << k;
+      EXPECT_LE(worst, 1e-6) << "K = " << k;
     } else {
       EXPECT_GT(worst, 1e-2) << "K = " << k << " < rank J must not fit";
     }
@@ -197,7 +197,7 @@ TEST(LowRankExpression, GeneratorWrapsAffineBranch) {
   reference->Generate(in, neutral);
   ASSERT_EQ(got.values.size(), want.values.size());
   std::vector<double> want_d(want.values.begin(), want.values.end());
-  EXPECT_LE(RelError(got.values, want_d, neutral.values), 1e-5);
+  EXPECT_LE(RelError(got.values, want_d, neutral.values), 1e-6);
   EXPECT_EQ(got.resolution, 8);
 }
 
