@@ -51,10 +51,10 @@ tsan() {
   rm -rf "$reports" && mkdir -p "$reports"
   # Servers keep running and keep their exit status (exitcode=0) past a report; the triage then
   # fails the check on any report in which gaia's code is a racing party (tsan_triage.py).
-  GAIA_LOAD_SECONDS=30 GAIA_SERVER_BINARY=$PWD/build/tsan/server/gaia-server \
   # Not run here: the bit-for-bit comparison with the in-process (release, -O3) pipeline, and the
   # cache-pressure RSS bound (TSan's shadow memory and free quarantine); both run in ./gaia test.
   local rc=0
+  GAIA_LOAD_SECONDS=30 GAIA_SERVER_BINARY=$PWD/build/tsan/server/gaia-server \
   TSAN_OPTIONS="log_path=$reports/tsan:halt_on_error=0:exitcode=0:history_size=7:second_deadlock_stack=1:suppressions=$PWD/tests/reliability/tsan.supp" \
     build/release/tests/gaia_tests \
     --gtest_filter='ServerIntegration.*:AuthIntegration.PerClient*:Faults.*:Load.*:ForeignClients.Python*-ServerIntegration.GaussianBuffersMatchTheInProcessPipelineBitForBit:Faults.CachePressure*' \

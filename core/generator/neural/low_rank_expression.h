@@ -67,6 +67,7 @@ class LowRankExpressionGenerator : public Generator {
   std::string_view kind() const override { return exact_.kind(); }
   int resolution() const override { return exact_.resolution(); }
   const ActivationConstants& activation() const override { return exact_.activation(); }
+  Composition composition() const override { return exact_.composition(); }  // δA covers every texel
   // The exact identity with its expression_model set.
   absl::StatusOr<GeneratedIdentity> GenerateIdentity(const IdentitySpec& spec, ThreadPool* pool) const override;
   // Reads identity->expression_model (built here, single-threaded, when the identity lacks one).
