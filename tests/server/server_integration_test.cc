@@ -227,6 +227,7 @@ TEST(ServerIntegration, LosslessDeliversEveryFrameLatestDropsStaleOnes) {
   EXPECT_LT(latest.frames.size(), frames.size()) << "frames sent faster than rendered must be dropped";
   EXPECT_GT(latest.stats.frames_dropped_stale(), 0u);
   EXPECT_EQ(latest.frames.size() + latest.stats.frames_dropped_stale(), frames.size());
+  ASSERT_FALSE(latest.frames.empty());
   EXPECT_EQ(latest.frames.back().sequence(), frames.size() - 1) << "the newest frame is always delivered";
   for (size_t i = 1; i < latest.frames.size(); ++i) EXPECT_GT(latest.frames[i].sequence(), latest.frames[i - 1].sequence());
 }
@@ -386,7 +387,7 @@ TEST(ServerIntegration, ConcurrentStreamsAllComplete) {
   for (auto& t : threads) t.join();
   for (const StreamResult& r : results) {
     EXPECT_TRUE(r.status.ok()) << r.status.error_message();
-    EXPECT_EQ(r.frames.size(), frames.size());
+    ASSERT_EQ(r.frames.size(), frames.size());
   }
   EXPECT_EQ(results[0].frames.back().payload(), results[2].frames.back().payload());
 }
