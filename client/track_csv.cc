@@ -11,6 +11,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "client/pose_fields.h"
+#include "core/head/head_model.h"
 #include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
 
@@ -39,6 +40,11 @@ std::optional<int> ComponentIndex(absl::string_view name, const std::string& pre
 absl::StatusOr<Column> ParseColumn(const std::string& name) {
   if (name == "time_code") return Column{name, Column::Kind::kTimeCode};
   if (const std::optional<int> i = ComponentIndex(name, "expr", -1)) {
+    if (*i >= kFlameExprDim) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "column '%s': expression index %d, the limit is %d (FLAME's %d components)", name, *i,
+          kFlameExprDim - 1, kFlameExprDim));
+    }
     return Column{name, Column::Kind::kExpr, PoseField::kRotation, *i};
   }
   for (PoseField field : kPoseFields) {

@@ -59,6 +59,9 @@ TEST(TrackCsv, ErrorsNameTheLineAndTheColumn) {
       {"rotation_0,rotation_1\n", "line 1: rotation_2 missing"},
       {"expr_0,expr_2\n", "line 1: expr_1 missing"},
       {"expr_0,expr_0\n", "line 1: column 'expr_0' appears twice"},
+      // Found by fuzz_track_csv: expr_80000000 made the header check list 80M missing columns.
+      {"expr_80000000\n", "line 1: column 'expr_80000000': expression index 80000000, the limit is 99"},
+      {"expr_100\n", "line 1: column 'expr_100': expression index 100, the limit is 99"},
       {"expr_0,expr_1\n1,2\n\n1\n", "line 4 (frame 1): expected 2 fields, got 1"},
       {"expr_0,jaw_pose_0,jaw_pose_1,jaw_pose_2\n1,0,x,0\n",
        "line 2 (frame 0): jaw_pose_1: 'x' is not a number"},
