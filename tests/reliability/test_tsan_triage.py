@@ -15,6 +15,14 @@ EXECUTOR = f"""  Thread T7 (tid=2, running) created by main thread at:
     #1 std::thread::_M_start_thread(std::unique_ptr<std::thread::_State>, void (*)()) <null> (libstdc++.so.6+0x2)
     #2 gaia::AvatarRuntime::Create(gaia::ServerOptions const&) {ROOT}server/avatar_runtime.cc:59 (gaia-server+0x3)
 """
+# A gRPC thread that gRPC started lazily from inside a gaia call (Finish on the executor).
+GRPC_THREAD_FROM_GAIA = f"""  Thread T16 'default-executo' (tid=4, running) created by thread T7 at:
+    #0 pthread_create ../../../../src/libsanitizer/tsan/tsan_interceptors_posix.cpp:1001 (libtsan.so.2+0x1)
+    #1 grpc_core::Thread::Thread(char const*, void (*)(void*), void*, bool*) <null> (libgpr.so.29+0xb0cb)
+    #2 grpc::ServerUnaryReactor::Finish(grpc::Status) /usr/include/grpcpp/support/server_callback.h:730 (gaia-server+0x4)
+    #3 operator() {ROOT}server/avatar_service.cc:85 (gaia-server+0x5)
+    #4 gaia::Executor::Loop() {ROOT}server/executor.cc:40 (gaia-server+0x6)
+"""
 GRPC_THREAD = """  Thread T{n} 'nexting_thread' (tid=3, running) created by main thread at:
     #0 pthread_create ../../../../src/libsanitizer/tsan/tsan_interceptors_posix.cpp:1001 (libtsan.so.2+0x1)
     #1 grpc_core::Thread::Thread(char const*, void (*)(void*), void*, bool*) <null> (libgpr.so.29+0xb0cb)
@@ -50,6 +58,10 @@ BETWEEN_GRPC_THREADS = race(
     frame(0, "gaia::StreamCore::Done()", ROOT + "server/animate_stream.cc:298"),
     frame(0, "gaia::AvatarServiceImpl::Animate(grpc::CallbackServerContext*)", ROOT + "server/avatar_service.cc:227"),
     GRPC_THREAD.format(n=7) + GRPC_THREAD.format(n=16))
+BETWEEN_GRPC_THREADS_ONE_STARTED_FROM_GAIA = race(
+    frame(0, "gaia::StreamCore::Done()", ROOT + "server/animate_stream.cc:298"),
+    frame(0, "gaia::AvatarServiceImpl::Animate(grpc::CallbackServerContext*)", ROOT + "server/avatar_service.cc:227"),
+    GRPC_THREAD.format(n=7) + GRPC_THREAD_FROM_GAIA)
 INSIDE_GRPC = race(
     "    #0 memcpy ../../../../src/libsanitizer/x.inc:827 (libtsan.so.2+0x5dda6)\n"
     "    #1 grpc_slice_copy <null> (libgrpc.so.29+0x4d35d8)",
@@ -75,6 +87,7 @@ class TriageTest(unittest.TestCase):
     def test_hand_offs_through_grpc_are_not(self):
         self.assertFalse(self.judge(HANDOFF_TO_GRPC))
         self.assertFalse(self.judge(BETWEEN_GRPC_THREADS))
+        self.assertFalse(self.judge(BETWEEN_GRPC_THREADS_ONE_STARTED_FROM_GAIA))
         self.assertFalse(self.judge(INSIDE_GRPC))
 
     def test_other_kinds_with_gaia_frames_are_findings(self):

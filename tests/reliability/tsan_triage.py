@@ -73,9 +73,12 @@ def judge(report, root):
     all_stacks = stacks(report)
     if not kind.startswith("data race"):
         return any(hand_written(f, root) for _, frames in all_stacks for f in frames), kind
+    # A thread is gaia's when gaia's code started it (the executor, pools): the first frame past
+    # pthread_create and std::thread is gaia's. gRPC starts its own threads lazily, sometimes from
+    # inside a gaia call (grpc_core::Thread under the executor's Finish): those stay gRPC's.
     gaia_threads = {"main thread"} | {
         "thread " + THREAD.match(h).group("thread")
-        for h, frames in all_stacks if THREAD.match(h) and any(in_repo(f, root) for f in frames)}
+        for h, frames in all_stacks if THREAD.match(h) and in_repo(owner(frames), root)}
     accesses = [(ACCESS.match(h).group("thread"), owner(frames)) for h, frames in all_stacks if ACCESS.match(h)]
     hit = (len(accesses) == 2 and all(hand_written(o, root) for _, o in accesses) and
            any(t in gaia_threads for t, _ in accesses))
