@@ -65,22 +65,27 @@ void BM_NeuralIdentity(benchmark::State& state) {
 }
 BENCHMARK(BM_NeuralIdentity)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
+// One δA per iteration at T×T, ψ moving a little each frame, after one warm-up frame.
+void TimeFrames(benchmark::State& state, ExpressionBranch& branch, int t, ThreadPool& pool) {
+  AttributeMaps delta(t);
+  std::vector<float> expr(50, 0.1f);
+  ExpressionInput in;
+  in.expr = expr;
+  in.pool = &pool;
+  branch.Generate(in, delta);  // warm-up
+  for (auto _ : state) {
+    expr[0] += 0.01f;
+    branch.Generate(in, delta);
+    benchmark::DoNotOptimize(delta.values.data());
+  }
+}
+
 void ExpressionFrames(benchmark::State& state, const std::string& mode) {
   auto g = Make(mode, static_cast<int>(state.range(0)));
   ThreadPool pool(2);
   auto id = std::make_shared<const GeneratedIdentity>(*g->GenerateIdentity({}, &pool));
   auto branch = g->NewExpressionBranch(id);
-  AttributeMaps delta(g->resolution());
-  std::vector<float> expr(50, 0.1f);
-  ExpressionInput in;
-  in.expr = expr;
-  in.pool = &pool;
-  branch->Generate(in, delta);  // warm-up
-  for (auto _ : state) {
-    expr[0] += 0.01f;
-    branch->Generate(in, delta);
-    benchmark::DoNotOptimize(delta.values.data());
-  }
+  TimeFrames(state, *branch, g->resolution(), pool);
   state.counters["weight_MB"] = g->weight_bytes() / 1e6;
 }
 void BM_NeuralExpressionFull(benchmark::State& state) { ExpressionFrames(state, "full"); }
@@ -105,17 +110,7 @@ void BM_LowRankExpressionFrame(benchmark::State& state) {
   id.expression_model = model;
   auto branch = approx.NewExpressionBranch(std::make_shared<const GeneratedIdentity>(id));
   ThreadPool pool(2);
-  AttributeMaps delta(t);
-  std::vector<float> expr(50, 0.1f);
-  ExpressionInput in;
-  in.expr = expr;
-  in.pool = &pool;
-  branch->Generate(in, delta);  // warm-up
-  for (auto _ : state) {
-    expr[0] += 0.01f;
-    branch->Generate(in, delta);
-    benchmark::DoNotOptimize(delta.values.data());
-  }
+  TimeFrames(state, *branch, t, pool);
   state.counters["model_MB"] = model->bytes() / 1e6;
 }
 BENCHMARK(BM_LowRankExpressionFrame)->Arg(8)->Arg(16)->Arg(32)->Arg(55)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
