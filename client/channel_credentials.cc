@@ -1,9 +1,9 @@
 #include "client/channel_credentials.h"
 
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "core/io/file_bytes.h"
 
 namespace gaia {
 
@@ -12,12 +12,10 @@ absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentialsFrom
   const char* token = std::getenv("GAIA_AUTH_TOKEN");
   std::shared_ptr<grpc::ChannelCredentials> channel;
   if (ca != nullptr && *ca != '\0') {
-    std::ifstream in(ca);
-    std::stringstream pem;
-    pem << in.rdbuf();
-    if (pem.str().empty()) return absl::InvalidArgumentError(std::string("GAIA_TLS_CA: cannot read ") + ca);
+    const absl::StatusOr<std::string> pem = ReadFileBytes(ca, "GAIA_TLS_CA");
+    if (!pem.ok() || pem->empty()) return absl::InvalidArgumentError(std::string("GAIA_TLS_CA: cannot read ") + ca);
     grpc::SslCredentialsOptions ssl;
-    ssl.pem_root_certs = pem.str();
+    ssl.pem_root_certs = *pem;
     channel = grpc::SslCredentials(ssl);
   } else if (token != nullptr && *token != '\0') {
     channel = grpc::experimental::LocalCredentials(LOCAL_TCP);

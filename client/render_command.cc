@@ -10,8 +10,8 @@
 #include "client/flame_frame_message.h"
 #include "client/identity_choice.h"
 #include "client/output_format.h"
-#include "client/write_file.h"
 #include "core/encode/gaussian_buffer.h"
+#include "core/io/file_bytes.h"
 #include "core/io/flame_params_json.h"
 #include "core/util/status_macros.h"
 
@@ -49,10 +49,10 @@ absl::Status WriteRendered(const RenderOptions& options, const gaia::v1::RenderR
   if (!IsImageFormat(options.format)) {
     const std::string& static_payload = response.gaussian_static().payload();
     ASSIGN_OR_RETURN(const int gaussians, CheckGaussianPayloads(static_payload, frame.payload()));
-    RETURN_IF_ERROR(WriteFile(options.out_path + ".static", static_payload));
+    RETURN_IF_ERROR(WriteFileAtomically(options.out_path + ".static", static_payload, "--out"));
     summary = absl::StrFormat("%d Gaussians, %s.static", gaussians, options.out_path);
   }
-  RETURN_IF_ERROR(WriteFile(options.out_path, frame.payload()));
+  RETURN_IF_ERROR(WriteFileAtomically(options.out_path, frame.payload(), "--out"));
   PrintNotice(absl::StrFormat("gaia-client: wrote %s (%s %s, %d bytes)", options.out_path,
                               OutputFormatName(options.format), summary, frame.payload().size()));
   return absl::OkStatus();

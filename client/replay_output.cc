@@ -6,7 +6,7 @@
 #include "client/animated_gif.h"
 #include "client/output_format.h"
 #include "client/rgb8_image.h"
-#include "client/write_file.h"
+#include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
 
 namespace gaia::client {
@@ -30,7 +30,7 @@ absl::Status ReplayOutput::OnGaussianStatic(const std::string& payload) {
   }
   static_part_ = std::move(*part);
   if (options_.out_dir.empty()) return absl::OkStatus();
-  return WriteFile((std::filesystem::path(options_.out_dir) / "static.bin").string(), payload);
+  return WriteFileAtomically((std::filesystem::path(options_.out_dir) / "static.bin").string(), payload, "--out");
 }
 
 absl::Status ReplayOutput::OnFrame(uint64_t sequence, const std::string& payload) {
@@ -40,7 +40,7 @@ absl::Status ReplayOutput::OnFrame(uint64_t sequence, const std::string& payload
     RETURN_IF_ERROR(CheckGaussianFrame(sequence, payload));
   }
   if (options_.out_dir.empty()) return absl::OkStatus();
-  return WriteFile(FramePath(sequence), payload);
+  return WriteFileAtomically(FramePath(sequence), payload, "--out");
 }
 
 absl::Status ReplayOutput::CheckGaussianFrame(uint64_t sequence, const std::string& payload) {

@@ -1,12 +1,9 @@
 #include "server/identity_registry.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "core/io/file_bytes.h"
+#include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"
 
 namespace gaia {
@@ -40,30 +37,6 @@ std::optional<ServerIdentitySpec> FromJson(const std::string& text) {
   }
 }
 
-absl::Status SyncPath(const fs::path& path, int flags) {
-  const int fd = ::open(path.c_str(), flags);
-  if (fd < 0) return absl::InternalError("registry: cannot open " + path.string());
-  const int rc = ::fsync(fd);
-  ::close(fd);
-  return rc == 0 ? absl::OkStatus() : absl::InternalError("registry: fsync failed for " + path.string());
-}
-
-// temp file → fsync → rename → fsync(dir)
-absl::Status WriteAtomically(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << content;
-    out.close();
-    if (!out) return absl::InternalError("registry: cannot write " + tmp.string());
-  }
-  if (auto s = SyncPath(tmp, O_RDONLY); !s.ok()) return s;
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) return absl::InternalError("registry: cannot rename " + tmp.string() + ": " + ec.message());
-  return SyncPath(path.parent_path(), O_RDONLY | O_DIRECTORY);
-}
-
 }  // namespace
 
 IdentityRegistry::IdentityRegistry(std::string data_dir, std::string model_fingerprint)
@@ -79,10 +52,8 @@ absl::Status IdentityRegistry::Load(std::vector<std::string>* skipped) {
   for (const auto& entry : fs::directory_iterator(dir_)) {
     const fs::path p = entry.path();
     if (p.extension() != ".json") continue;  // leftover .tmp files of an interrupted write
-    std::ifstream in(p);
-    std::stringstream text;
-    text << in.rdbuf();
-    const auto spec = FromJson(text.str());
+    const absl::StatusOr<std::string> text = ReadFileBytes(p.string(), "registry");
+    const auto spec = text.ok() ? FromJson(*text) : std::nullopt;
     const std::string id = p.stem().string();
     if (!spec || IdentityId(fingerprint_, *spec) != id) {
       if (skipped) skipped->push_back(p.string());
@@ -97,7 +68,7 @@ absl::Status IdentityRegistry::Put(const std::string& id, const ServerIdentitySp
   std::lock_guard<std::mutex> lock(mu_);
   if (specs_.count(id)) return absl::OkStatus();
   if (!dir_.empty()) {
-    if (auto s = WriteAtomically(fs::path(dir_) / (id + ".json"), ToJson(spec)); !s.ok()) return s;
+    RETURN_IF_ERROR(WriteFileAtomically((fs::path(dir_) / (id + ".json")).string(), ToJson(spec), "registry"));
   }
   specs_[id] = spec;
   return absl::OkStatus();
@@ -111,11 +82,9 @@ std::optional<ServerIdentitySpec> IdentityRegistry::Find(const std::string& id) 
   if (dir_.empty() || id.size() != 64 || id.find_first_not_of("0123456789abcdef") != std::string::npos) {
     return std::nullopt;
   }
-  std::ifstream in(fs::path(dir_) / (id + ".json"));
-  if (!in) return std::nullopt;
-  std::stringstream text;
-  text << in.rdbuf();
-  const auto spec = FromJson(text.str());
+  const absl::StatusOr<std::string> text = ReadFileBytes((fs::path(dir_) / (id + ".json")).string(), "registry");
+  if (!text.ok()) return std::nullopt;
+  const auto spec = FromJson(*text);
   if (!spec || IdentityId(fingerprint_, *spec) != id) return std::nullopt;
   specs_[id] = *spec;
   return spec;

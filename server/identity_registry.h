@@ -1,8 +1,8 @@
 // File: identity_registry.h
 //
 // IdentityRegistry: every identity id the server knows, with its spec, in id order. With a data
-// directory each spec is a file DIR/identities/<id>.json written crash-safely (temporary file,
-// fsync, rename, fsync of the directory), so ids survive a restart (and a crash at any point
+// directory each spec is a file DIR/identities/<id>.json written crash-safely (WriteFileAtomically:
+// temporary file, fsync, rename, fsync of the directory), so ids survive a restart (and a crash at any point
 // leaves either the old or the new state); files that do not parse, or whose content does not
 // hash to their name, are skipped at load and reported. Replicas may share the directory: an id
 // not known in memory is looked up on disk on first use. Thread-safe.

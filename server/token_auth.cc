@@ -1,9 +1,10 @@
 #include "server/token_auth.h"
 
 #include <cstdio>
-#include <fstream>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/str_split.h"
+#include "core/io/file_bytes.h"
 
 namespace gaia {
 namespace {
@@ -29,10 +30,10 @@ std::string ClientDigest(std::string_view token) {
 }
 
 absl::StatusOr<std::set<std::string>> ReadTokenFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::InvalidArgumentError("--auth-tokens: cannot read " + path);
+  const absl::StatusOr<std::string> text = ReadFileBytes(path, "--auth-tokens");
+  if (!text.ok()) return absl::InvalidArgumentError(text.status().message());
   std::set<std::string> tokens;
-  for (std::string line; std::getline(in, line);) {
+  for (absl::string_view line : absl::StrSplit(*text, '\n')) {
     const std::string token(absl::StripAsciiWhitespace(line));
     if (token.empty() || token[0] == '#') continue;
     tokens.insert(token);

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <vector>
 
 #include "absl/strings/str_format.h"
 #include "core/generator/neural/random_weights.h"
+#include "core/io/camera_json.h"
 #include "core/io/file_bytes.h"
 #include "core/io/flame_params_json.h"
 #include "core/io/ply.h"
@@ -175,11 +175,7 @@ absl::Status RunRandomWeights(const AvatarCommandOptions& options, const std::st
   const std::string bytes =
       RandomNeuralWeights({.resolution = t, .expression = expression, .fork_resolution = std::min(64, t / 2),
                            .seed = options.seed});
-  std::FILE* f = std::fopen(options.out_path.c_str(), "wb");
-  if (f == nullptr) return absl::NotFoundError("--out: cannot open '" + options.out_path + "'");
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  if (std::fclose(f) != 0 || !ok) return absl::DataLossError("--out: write failed for '" + options.out_path + "'");
-  return absl::OkStatus();
+  return WriteFileAtomically(options.out_path, bytes, "--out");
 }
 
 }  // namespace gaia

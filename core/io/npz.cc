@@ -8,21 +8,16 @@
 
 #include <zip.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 #include <memory>
-#include <system_error>
 #include <utility>
-
-#include <unistd.h>
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
 
 namespace gaia {
@@ -402,29 +397,7 @@ absl::StatusOr<Npz> ParseNpz(std::string_view bytes) {
 }
 
 absl::StatusOr<Npz> ReadNpz(const std::string& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) {
-    return absl::NotFoundError(absl::StrCat("npz: file not found: '", path, "'"));
-  }
-  if (!std::filesystem::is_regular_file(status)) {
-    return absl::InvalidArgumentError(absl::StrCat("npz: '", path, "' is not a regular file"));
-  }
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    return absl::ErrnoToStatus(errno, absl::StrCat("npz: cannot open '", path, "'"));
-  }
-  std::string bytes;
-  if (const auto size = std::filesystem::file_size(path, ec); !ec) bytes.reserve(size);
-  char chunk[1 << 16];
-  while (true) {
-    const size_t n = std::fread(chunk, 1, sizeof(chunk), f);
-    bytes.append(chunk, n);
-    if (n < sizeof(chunk)) break;
-  }
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) return absl::DataLossError(absl::StrCat("npz: error reading '", path, "'"));
+  ASSIGN_OR_RETURN(const std::string bytes, ReadFileBytes(path, "npz"));
   absl::StatusOr<Npz> npz = ParseNpz(bytes);
   if (!npz.ok()) return WithPrefix(absl::StrCat(path, ": "), npz.status());
   return npz;
@@ -510,33 +483,7 @@ absl::StatusOr<std::string> SerializeNpz(const Npz& npz, bool compress) {
 
 absl::Status WriteNpz(const std::string& path, const Npz& npz, bool compress) {
   ASSIGN_OR_RETURN(const std::string bytes, SerializeNpz(npz, compress));
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    return absl::ErrnoToStatus(errno, absl::StrCat("npz: cannot create '", tmp, "'"));
-  }
-  bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  ok = std::fflush(f) == 0 && ok;
-  int saved_errno = ok ? 0 : errno;
-  if (ok && ::fsync(::fileno(f)) != 0) {
-    ok = false;
-    saved_errno = errno;
-  }
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    saved_errno = errno;
-  }
-  if (!ok) {
-    std::remove(tmp.c_str());
-    return absl::ErrnoToStatus(saved_errno, absl::StrCat("npz: cannot write '", tmp, "'"));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    saved_errno = errno;
-    std::remove(tmp.c_str());
-    return absl::ErrnoToStatus(saved_errno,
-                               absl::StrCat("npz: cannot rename '", tmp, "' to '", path, "'"));
-  }
-  return absl::OkStatus();
+  return WriteFileAtomically(path, bytes, "npz");
 }
 
 }  // namespace gaia

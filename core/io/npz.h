@@ -83,7 +83,7 @@ absl::StatusOr<std::string> SerializeNpz(const Npz& npz, bool compress = false);
 absl::StatusOr<std::string> SerializeZip(
     const std::vector<std::pair<std::string, std::string>>& members, bool compress = false);
 
-// SerializeNpz, written to path + ".tmp" and then renamed onto `path`, so a crash never leaves a
+// SerializeNpz, written with WriteFileAtomically (file_bytes.h), so a crash never leaves a
 // half-written file under `path`. NOT_FOUND if the directory does not exist.
 absl::Status WriteNpz(const std::string& path, const Npz& npz, bool compress = false);
 

@@ -14,7 +14,7 @@
 
 namespace gaia {
 
-// Writes to `path` + ".tmp" and renames, so a reader never sees a partial file.
+// Written with WriteFileAtomically (file_bytes.h): a reader never sees a partial file.
 absl::Status WriteObj(const std::string& path, const Points3f& vertices, const Faces3i& faces,
                       const Points2f& uv, const Faces3i& uv_faces);
 

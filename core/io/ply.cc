@@ -11,12 +11,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
-#include <memory>
 #include <optional>
 #include <vector>
 
@@ -560,28 +556,7 @@ absl::StatusOr<std::string> SerializeGaussianPly(const GaussianCloud& cloud) {
 
 absl::Status WriteGaussianPly(const std::string& path, const GaussianCloud& cloud) {
   ASSIGN_OR_RETURN(const std::string bytes, SerializeGaussianPly(cloud));
-  const std::string tmp = path + ".tmp";
-  {
-    std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(tmp.c_str(), "wb"), &std::fclose);
-    if (!file) return absl::PermissionDeniedError(absl::StrFormat("ply: cannot write '%s'", tmp));
-    if (std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size() ||
-        std::fflush(file.get()) != 0) {
-      file.reset();
-      std::remove(tmp.c_str());
-      return absl::DataLossError(absl::StrFormat("ply: write to '%s' failed", tmp));
-    }
-    if (std::fclose(file.release()) != 0) {
-      std::remove(tmp.c_str());
-      return absl::DataLossError(absl::StrFormat("ply: closing '%s' failed", tmp));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return absl::DataLossError(absl::StrFormat("ply: rename to '%s': %s", path, ec.message()));
-  }
-  return absl::OkStatus();
+  return WriteFileAtomically(path, bytes, "ply");
 }
 
 }  // namespace gaia

@@ -31,8 +31,8 @@
 //
 // The writer emits exactly the standard layout above (normals zero) with the inverse
 // activations: opacity logit = ln(o / (1 − o)) with o clamped to [1e-6, 1 − 1e-6] first (so 0 and
-// 1 stay finite), and log scale = ln(max(s, 1e-20)). It writes `path`.tmp and renames it over
-// `path`. Read(Write(c)) reproduces positions and SH bit for bit, and scales, opacities (inside
+// 1 stay finite), and log scale = ln(max(s, 1e-20)). It writes through WriteFileAtomically
+// (file_bytes.h). Read(Write(c)) reproduces positions and SH bit for bit, and scales, opacities (inside
 // the clamp) and rotations to about 1e-6 relative.
 //
 //   ASSIGN_OR_RETURN(GaussianCloud cloud, ReadGaussianPly("point_cloud.ply"));
@@ -62,7 +62,7 @@ absl::StatusOr<GaussianCloud> ReadGaussianPly(const std::string& path);
 // The bytes WriteGaussianPly writes. INVALID_ARGUMENT if `cloud` fails ValidateGaussianCloud.
 absl::StatusOr<std::string> SerializeGaussianPly(const GaussianCloud& cloud);
 
-// Writes `cloud` to `path` + ".tmp" and renames it to `path`.
+// Writes `cloud` with WriteFileAtomically.
 absl::Status WriteGaussianPly(const std::string& path, const GaussianCloud& cloud);
 
 }  // namespace gaia

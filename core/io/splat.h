@@ -46,7 +46,7 @@ absl::StatusOr<GaussianCloud> ReadSplat(const std::string& path);
 // The bytes WriteSplat writes. INVALID_ARGUMENT if `cloud` fails ValidateGaussianCloud.
 absl::StatusOr<std::string> SerializeSplat(const GaussianCloud& cloud);
 
-// Writes `cloud` to `path` + ".tmp" and renames it to `path`.
+// Writes `cloud` with WriteFileAtomically.
 absl::Status WriteSplat(const std::string& path, const GaussianCloud& cloud);
 
 }  // namespace gaia

@@ -1,59 +1,19 @@
 // File: camera.cc
 //
-// The orbit camera, camera validation and the camera JSON form of camera.h:
-//   {"width":W,"height":H,"fx":..,"fy":..,"cx":..,"cy":..,"world_to_camera":[16 numbers]}
-// (row-major 4×4, world → camera, OpenCV axes). Every key is required, unknown keys are errors,
-// and CameraToJson writes 17 significant digits, so ParseCameraJson(CameraToJson(c)) gives back
-// exactly the same doubles.
+// The orbit camera and camera validation of camera.h (the JSON form: core/io/camera_json.h).
 //
 //   Camera cam = OrbitCamera({.yaw = 0.3, .pitch = 0.1, .radius = 2.7}, 512, 512);
-//   std::string text = CameraToJson(cam);
-//   ASSIGN_OR_RETURN(Camera back, ParseCameraJson(text));   // back == cam, bit for bit
 #include "core/render/camera.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "absl/status/status.h"
-#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "core/util/status_macros.h"
-#include "nlohmann/json.hpp"
 
 namespace gaia {
 namespace {
 
-using nlohmann::json;
-
-constexpr int kMaxImageSide = 16384;
 constexpr double kRotationTolerance = 1e-4;
-
-constexpr const char* kKeys[] = {"width", "height", "fx", "fy", "cx", "cy", "world_to_camera"};
-
-absl::StatusOr<double> FiniteNumber(const std::string& name, const json& value) {
-  if (!value.is_number()) {
-    return absl::InvalidArgumentError(absl::StrFormat("camera: %s: not a number", name));
-  }
-  const double x = value.get<double>();
-  if (!std::isfinite(x)) {
-    return absl::InvalidArgumentError(absl::StrFormat("camera: %s: not a finite number", name));
-  }
-  return x;
-}
-
-absl::StatusOr<int> ImageSide(const std::string& name, const json& value) {
-  ASSIGN_OR_RETURN(const double x, FiniteNumber(name, value));
-  if (x != std::floor(x)) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("camera: %s: %.17g is not an integer", name, x));
-  }
-  if (x < 1 || x > kMaxImageSide) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("camera: %s: %.17g is outside [1, %d]", name, x, kMaxImageSide));
-  }
-  return static_cast<int>(x);
-}
 
 }  // namespace
 
@@ -95,13 +55,13 @@ Camera OrbitCamera(const OrbitParams& orbit, int width, int height) {
 }
 
 absl::Status ValidateCamera(const Camera& camera) {
-  if (camera.width < 1 || camera.width > kMaxImageSide) {
+  if (camera.width < 1 || camera.width > kMaxCameraSide) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("camera: width %d is outside [1, %d]", camera.width, kMaxImageSide));
+        absl::StrFormat("camera: width %d is outside [1, %d]", camera.width, kMaxCameraSide));
   }
-  if (camera.height < 1 || camera.height > kMaxImageSide) {
+  if (camera.height < 1 || camera.height > kMaxCameraSide) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("camera: height %d is outside [1, %d]", camera.height, kMaxImageSide));
+        absl::StrFormat("camera: height %d is outside [1, %d]", camera.height, kMaxCameraSide));
   }
   const std::pair<const char*, double> focals[] = {{"fx", camera.fx}, {"fy", camera.fy}};
   for (const auto& [name, value] : focals) {
@@ -149,75 +109,6 @@ absl::Status ValidateCamera(const Camera& camera) {
         "camera: world_to_camera: rotation is a reflection (det = %g, must be +1)", det));
   }
   return absl::OkStatus();
-}
-
-absl::StatusOr<Camera> ParseCameraJson(std::string_view text) {
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::exception& e) {
-    return absl::InvalidArgumentError(absl::StrFormat("camera: malformed JSON: %s", e.what()));
-  }
-  if (!doc.is_object()) return absl::InvalidArgumentError("camera: expected a JSON object");
-  for (const auto& [key, value] : doc.items()) {
-    bool known = false;
-    for (const char* name : kKeys) known = known || key == name;
-    if (!known) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "camera: unknown key '%s' (expected width, height, fx, fy, cx, cy, world_to_camera)",
-          key));
-    }
-  }
-  for (const char* name : kKeys) {
-    if (!doc.contains(name)) {
-      return absl::InvalidArgumentError(absl::StrFormat("camera: missing key '%s'", name));
-    }
-  }
-  Camera camera;
-  ASSIGN_OR_RETURN(camera.width, ImageSide("width", doc["width"]));
-  ASSIGN_OR_RETURN(camera.height, ImageSide("height", doc["height"]));
-  ASSIGN_OR_RETURN(camera.fx, FiniteNumber("fx", doc["fx"]));
-  ASSIGN_OR_RETURN(camera.fy, FiniteNumber("fy", doc["fy"]));
-  ASSIGN_OR_RETURN(camera.cx, FiniteNumber("cx", doc["cx"]));
-  ASSIGN_OR_RETURN(camera.cy, FiniteNumber("cy", doc["cy"]));
-  const json& matrix = doc["world_to_camera"];
-  if (!matrix.is_array() || matrix.size() != 16) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "camera: world_to_camera: expected an array of 16 numbers (row-major 4x4), got %s",
-        matrix.is_array() ? absl::StrCat(matrix.size(), " elements") : matrix.type_name()));
-  }
-  for (int i = 0; i < 16; ++i) {
-    ASSIGN_OR_RETURN(camera.camera_from_world(i / 4, i % 4),
-                     FiniteNumber(absl::StrFormat("world_to_camera[%d]", i), matrix[i]));
-  }
-  RETURN_IF_ERROR(ValidateCamera(camera));
-  return camera;
-}
-
-absl::StatusOr<Camera> ReadCameraJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrFormat("camera: cannot open '%s'", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return absl::DataLossError(absl::StrFormat("camera: reading '%s' failed", path));
-  absl::StatusOr<Camera> camera = ParseCameraJson(buffer.str());
-  if (!camera.ok()) {
-    return absl::Status(camera.status().code(),
-                        absl::StrCat(camera.status().message(), " (in '", path, "')"));
-  }
-  return camera;
-}
-
-std::string CameraToJson(const Camera& camera) {
-  std::string out = absl::StrFormat(
-      R"({"width":%d,"height":%d,"fx":%.17g,"fy":%.17g,"cx":%.17g,"cy":%.17g,"world_to_camera":[)",
-      camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy);
-  for (int i = 0; i < 16; ++i) {
-    absl::StrAppendFormat(&out, "%s%.17g", i == 0 ? "" : ",",
-                          camera.camera_from_world(i / 4, i % 4));
-  }
-  out += "]}";
-  return out;
 }
 
 }  // namespace gaia

@@ -5,15 +5,10 @@
 // so a camera-space point projects to u = fx·x/z + cx, v = fy·y/z + cy (gsplat's convention).
 // znear/zfar follow 3DGS (0.01, 100); the splatting near cull (z ≤ 0.2) is the renderer's.
 //
-// The JSON form used by every tool:
-//   {"width":W,"height":H,"fx":..,"fy":..,"cx":..,"cy":..,"world_to_camera":[16 numbers, row-major 4×4]}
+// Its JSON form, used by every tool, is core/io/camera_json.h.
 //
 //   Camera cam = OrbitCamera({.yaw = 0.3, .pitch = 0.1, .radius = 2.7}, 512, 512);
-//   ASSIGN_OR_RETURN(Camera c, ParseCameraJson(text));
 #pragma once
-
-#include <string>
-#include <string_view>
 
 #include "absl/status/statusor.h"
 #include "core/util/math.h"
@@ -46,13 +41,11 @@ struct OrbitParams {
 };
 Camera OrbitCamera(const OrbitParams& orbit, int width, int height);
 
-// Checks positive sizes (≤ 16384), finite positive focal lengths, finite principal point and a
+inline constexpr int kMaxCameraSide = 16384;
+
+// Checks positive sizes (≤ kMaxCameraSide), finite positive focal lengths, finite principal point and a
 // rigid world_to_camera (orthonormal rotation to 1e-4, last row 0 0 0 1). INVALID_ARGUMENT names
 // the field.
 absl::Status ValidateCamera(const Camera& camera);
-
-absl::StatusOr<Camera> ParseCameraJson(std::string_view json);   // then ValidateCamera
-absl::StatusOr<Camera> ReadCameraJson(const std::string& path);  // NOT_FOUND if unreadable
-std::string CameraToJson(const Camera& camera);                  // 17 significant digits
 
 }  // namespace gaia

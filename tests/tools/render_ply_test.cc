@@ -10,9 +10,9 @@
 #include <regex>
 #include <string>
 
+#include "core/io/camera_json.h"
 #include "core/io/ply.h"
 #include "core/io/splat.h"
-#include "core/render/camera.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/test_util.h"
