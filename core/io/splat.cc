@@ -16,6 +16,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/io/file_bytes.h"
+#include "core/render/sh.h"
 #include "core/util/status_macros.h"
 
 namespace gaia {
@@ -23,8 +24,6 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little,
               "the .splat reader decodes little-endian records with memcpy");
-
-constexpr double kC0 = 0.28209479177387814;
 
 uint8_t ToByte(double v) {
   if (!(v > 0)) return 0;  // also NaN
@@ -69,7 +68,7 @@ absl::StatusOr<GaussianCloud> ParseSplat(std::string_view bytes) {
     std::memcpy(rgba, record + 24, 4);
     std::memcpy(rot, record + 28, 4);
     float* sh = cloud.sh_of(i);
-    for (int c = 0; c < 3; ++c) sh[c] = static_cast<float>((rgba[c] / 255.0 - 0.5) / kC0);
+    for (int c = 0; c < 3; ++c) sh[c] = static_cast<float>((rgba[c] / 255.0 - 0.5) / kShC0Double);
     cloud.opacities[i] = static_cast<float>(rgba[3] / 255.0);
     Eigen::Vector4f q;
     for (int c = 0; c < 4; ++c) q[c] = (static_cast<float>(rot[c]) - 128.0f) / 128.0f;
@@ -96,7 +95,7 @@ absl::StatusOr<std::string> SerializeSplat(const GaussianCloud& cloud) {
     std::memcpy(record + 12, cloud.scales.data() + 3 * static_cast<size_t>(i), 12);
     const float* sh = cloud.sh_of(i);
     uint8_t rgba[4], rot[4];
-    for (int c = 0; c < 3; ++c) rgba[c] = ToByte((0.5 + kC0 * sh[c]) * 255.0);
+    for (int c = 0; c < 3; ++c) rgba[c] = ToByte((0.5 + kShC0Double * sh[c]) * 255.0);
     rgba[3] = ToByte(cloud.opacities[i] * 255.0);
     const float* q = cloud.rotations.data() + 4 * static_cast<size_t>(i);
     const double norm =

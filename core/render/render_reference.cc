@@ -22,6 +22,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/render/render_constants.h"
+#include "core/render/sh.h"
+
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
 #elif defined(__GNUC__)
@@ -30,20 +33,6 @@
 
 namespace gaia {
 namespace {
-
-constexpr int kTile = 16;            // BLOCK_X = BLOCK_Y
-constexpr float kNearCull = 0.2f;    // p_view.z <= 0.2 is culled
-constexpr float kDilation = 0.3f;    // low-pass filter added to the 2D covariance
-constexpr float kMinCompensation = 0.005f;  // gsplat MIN_COMPENSATION (antialiased mode)
-
-// SH constants, splatting.md §1.2 item 9.
-constexpr float kC0 = 0.28209479177387814f;
-constexpr float kC1 = 0.4886025119029199f;
-constexpr float kC2[5] = {1.0925484305920792f, -1.0925484305920792f, 0.31539156525252005f,
-                          -1.0925484305920792f, 0.5462742152960396f};
-constexpr float kC3[7] = {-0.5900435899266435f, 2.890611442640554f, -0.4570457994644658f,
-                          0.3731763325901154f,  -0.4570457994644658f, 1.445305721320277f,
-                          -0.5900435899266435f};
 
 // What the raster step needs of one Gaussian that survived the preprocess.
 struct Splat {
@@ -68,20 +57,20 @@ int TruncThenClamp(float value, int n) {
 void ShColour(const float* sh, int degree, float x, float y, float z, float rgb[3]) {
   for (int ch = 0; ch < 3; ++ch) {
     auto s = [sh, ch](int k) { return sh[3 * k + ch]; };
-    float c = kC0 * s(0);
+    float c = kShC0 * s(0);
     if (degree >= 1) {
-      c = c - kC1 * y * s(1) + kC1 * z * s(2) - kC1 * x * s(3);
+      c = c - kShC1 * y * s(1) + kShC1 * z * s(2) - kShC1 * x * s(3);
       if (degree >= 2) {
         const float xx = x * x, yy = y * y, zz = z * z;
         const float xy = x * y, yz = y * z, xz = x * z;
-        c = c + kC2[0] * xy * s(4) + kC2[1] * yz * s(5) + kC2[2] * (2.0f * zz - xx - yy) * s(6) +
-            kC2[3] * xz * s(7) + kC2[4] * (xx - yy) * s(8);
+        c = c + kShC2[0] * xy * s(4) + kShC2[1] * yz * s(5) + kShC2[2] * (2.0f * zz - xx - yy) * s(6) +
+            kShC2[3] * xz * s(7) + kShC2[4] * (xx - yy) * s(8);
         if (degree >= 3) {
-          c = c + kC3[0] * y * (3.0f * xx - yy) * s(9) + kC3[1] * xy * z * s(10) +
-              kC3[2] * y * (4.0f * zz - xx - yy) * s(11) +
-              kC3[3] * z * (2.0f * zz - 3.0f * xx - 3.0f * yy) * s(12) +
-              kC3[4] * x * (4.0f * zz - xx - yy) * s(13) + kC3[5] * z * (xx - yy) * s(14) +
-              kC3[6] * x * (xx - 3.0f * yy) * s(15);
+          c = c + kShC3[0] * y * (3.0f * xx - yy) * s(9) + kShC3[1] * xy * z * s(10) +
+              kShC3[2] * y * (4.0f * zz - xx - yy) * s(11) +
+              kShC3[3] * z * (2.0f * zz - 3.0f * xx - 3.0f * yy) * s(12) +
+              kShC3[4] * x * (4.0f * zz - xx - yy) * s(13) + kShC3[5] * z * (xx - yy) * s(14) +
+              kShC3[6] * x * (xx - 3.0f * yy) * s(15);
         }
       }
     }
@@ -128,7 +117,7 @@ bool Preprocess(const GaussianCloud& cloud, int i, const Camera& camera, const R
 
   // 4. EWA: the clamp of x/z, y/z to ±1.3·tan_fov is used inside J only.
   const float tz = pv[2];
-  const float limx = 1.3f * tan_fovx, limy = 1.3f * tan_fovy;
+  const float limx = kFovClamp * tan_fovx, limy = kFovClamp * tan_fovy;
   const float txc = std::min(limx, std::max(-limx, pv[0] / tz)) * tz;
   const float tyc = std::min(limy, std::max(-limy, pv[1] / tz)) * tz;
   const float jac[2][3] = {{fx / tz, 0.0f, -(fx * txc) / (tz * tz)},
@@ -162,8 +151,8 @@ bool Preprocess(const GaussianCloud& cloud, int i, const Camera& camera, const R
   // 6. Radius in pixels, ceil(3·sqrt(λmax)). Bounded before the int conversion (a radius of
   //    1e9 pixels already covers every tile of the largest valid image).
   const float mid = 0.5f * (a + c);
-  const float lambda1 = mid + std::sqrt(std::max(0.1f, mid * mid - det));
-  const float radius_f = std::min(std::ceil(3.0f * std::sqrt(lambda1)), 1e9f);
+  const float lambda1 = mid + std::sqrt(std::max(kMinDiscriminant, mid * mid - det));
+  const float radius_f = std::min(std::ceil(kRadiusSigmas * std::sqrt(lambda1)), 1e9f);
   const int radius = static_cast<int>(radius_f);
 
   // 7. Centre in pixels (centres at i + 0.5).
@@ -173,10 +162,10 @@ bool Preprocess(const GaussianCloud& cloud, int i, const Camera& camera, const R
   // 8. Tile rectangle, in Inria's integer-centre pixel space.
   const float uc = out.u - 0.5f, vc = out.v - 0.5f;
   const float rf = static_cast<float>(radius);
-  out.rect_min_x = TruncThenClamp((uc - rf) / kTile, grid_x);
-  out.rect_max_x = TruncThenClamp((uc + rf + (kTile - 1)) / kTile, grid_x);
-  out.rect_min_y = TruncThenClamp((vc - rf) / kTile, grid_y);
-  out.rect_max_y = TruncThenClamp((vc + rf + (kTile - 1)) / kTile, grid_y);
+  out.rect_min_x = TruncThenClamp((uc - rf) / kTileSize, grid_x);
+  out.rect_max_x = TruncThenClamp((uc + rf + (kTileSize - 1)) / kTileSize, grid_x);
+  out.rect_min_y = TruncThenClamp((vc - rf) / kTileSize, grid_y);
+  out.rect_max_y = TruncThenClamp((vc + rf + (kTileSize - 1)) / kTileSize, grid_y);
   if ((out.rect_max_x - out.rect_min_x) * (out.rect_max_y - out.rect_min_y) == 0) return false;
 
   // Opacity, with gsplat's antialiasing compensation ρ = sqrt(max(0.005², det Σ2D / det(Σ2D +
@@ -208,7 +197,7 @@ RenderOutput RenderReference(const GaussianCloud& cloud, const Camera& camera,
   RenderOutput out;
   const int width = std::max(camera.width, 0), height = std::max(camera.height, 0);
   out.Resize(width, height, options.depth);
-  const int grid_x = (width + kTile - 1) / kTile, grid_y = (height + kTile - 1) / kTile;
+  const int grid_x = (width + kTileSize - 1) / kTileSize, grid_y = (height + kTileSize - 1) / kTileSize;
   const int sh_degree =
       options.sh_degree < 0 ? cloud.sh_degree : std::min(options.sh_degree, cloud.sh_degree);
 
@@ -242,8 +231,8 @@ RenderOutput RenderReference(const GaussianCloud& cloud, const Camera& camera,
   for (int ty = 0; ty < grid_y; ++ty) {
     for (int tx = 0; tx < grid_x; ++tx) {
       const std::vector<int>& list = tile_lists[static_cast<size_t>(ty) * grid_x + tx];
-      for (int y = ty * kTile; y < std::min((ty + 1) * kTile, height); ++y) {
-        for (int x = tx * kTile; x < std::min((tx + 1) * kTile, width); ++x) {
+      for (int y = ty * kTileSize; y < std::min((ty + 1) * kTileSize, height); ++y) {
+        for (int x = tx * kTileSize; x < std::min((tx + 1) * kTileSize, width); ++x) {
           const float px = static_cast<float>(x) + 0.5f, py = static_cast<float>(y) + 0.5f;
           float T = 1.0f;
           float colour[3] = {0.0f, 0.0f, 0.0f};
@@ -254,10 +243,10 @@ RenderOutput RenderReference(const GaussianCloud& cloud, const Camera& camera,
             const float power =
                 -0.5f * (sp.conic_a * dx * dx + sp.conic_c * dy * dy) - sp.conic_b * dx * dy;
             if (power > 0.0f) continue;
-            const float alpha = std::min(0.99f, sp.opacity * std::exp(power));
-            if (alpha < 1.0f / 255.0f) continue;
+            const float alpha = std::min(kMaxAlpha, sp.opacity * std::exp(power));
+            if (alpha < kMinAlpha) continue;
             const float next_t = T * (1.0f - alpha);
-            if (next_t < 0.0001f) break;  // this Gaussian is not blended, nor any after it
+            if (next_t < kMinTransmittance) break;  // this Gaussian is not blended, nor any after it
             for (int ch = 0; ch < 3; ++ch) colour[ch] = colour[ch] + sp.rgb[ch] * alpha * T;
             depth = depth + sp.depth * alpha * T;
             T = next_t;

@@ -8,12 +8,11 @@
 #include "core/render/internal/bin.h"
 #include "core/render/internal/preprocess.h"
 #include "core/render/internal/raster.h"
+#include "core/render/render_constants.h"
 #include "core/util/parallel.h"
 #include "core/util/timing.h"
 
 namespace gaia {
-
-using render_internal::kTileSize;
 
 struct Renderer::Impl {
   Impl(int threads, RasterKernel choice) : pool(threads), scratch(pool.num_threads()) {

@@ -12,6 +12,9 @@
 
 namespace gaia {
 
+// C0 = Y₀⁰ = 1/(2√π) in double (format conversions that work in double: .splat colours) and,
+// like the other constants, in the renderer's float.
+inline constexpr double kShC0Double = 0.28209479177387814;
 inline constexpr float kShC0 = 0.28209479177387814f;
 inline constexpr float kShC1 = 0.4886025119029199f;
 inline constexpr float kShC2[5] = {1.0925484305920792f, -1.0925484305920792f, 0.31539156525252005f,

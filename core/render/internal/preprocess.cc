@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/render/internal/transpose8.h"
+#include "core/render/render_constants.h"
 #include "core/render/sh.h"
 
 namespace gaia::render_internal {
@@ -44,8 +45,8 @@ struct FrameConstants {
         fy(static_cast<float>(camera.fy)),
         cx(static_cast<float>(camera.cx)),
         cy(static_cast<float>(camera.cy)),
-        lim_x(1.3f * static_cast<float>(camera.tan_half_fov_x())),
-        lim_y(1.3f * static_cast<float>(camera.tan_half_fov_y())),
+        lim_x(kFovClamp * static_cast<float>(camera.tan_half_fov_x())),
+        lim_y(kFovClamp * static_cast<float>(camera.tan_half_fov_y())),
         tiles_x((camera.width + kTileSize - 1) / kTileSize),
         tiles_y((camera.height + kTileSize - 1) / kTileSize),
         degree(EffectiveShDegree(cloud, options)),
@@ -87,7 +88,7 @@ struct SplatMath {
   SplatMath() = default;
   SplatMath(const T& a, const T& b, const T& c, const T& det, const T& opacity) {
     const T mid = 0.5f * (a + c);
-    radius = Ceil(3.0f * Sqrt(mid + Sqrt(MaxS(mid * mid - det, 0.1f))));
+    radius = Ceil(kRadiusSigmas * Sqrt(mid + Sqrt(MaxS(mid * mid - det, kMinDiscriminant))));
     log_o = Log(opacity);
     level = 2.0f * (log_o - kLogMinAlpha);
     ex = Sqrt(level * a);
@@ -123,7 +124,7 @@ struct TileBox {
 void Store(int i, bool in_front, float u, float v, float depth, float det,
            float opacity, const SplatMath<float>& m, float x0, float y0, float x1, float y1,
            const float rgb[3], ProjectedSplats& out) {
-  if (!in_front || !(det > 0.0f) || !(opacity >= 1.0f / 255.0f) || !(x1 > x0) || !(y1 > y0)) {
+  if (!in_front || !(det > 0.0f) || !(opacity >= kMinAlpha) || !(x1 > x0) || !(y1 > y0)) {
     Cull(out, i);
     return;
   }
@@ -138,7 +139,7 @@ void Store(int i, bool in_front, float u, float v, float depth, float det,
 void PreprocessOne(const GaussianCloud& cloud, const FrameConstants& k, int i, ProjectedSplats& out) {
   const Eigen::Vector3f p = Eigen::Map<const Eigen::Vector3f>(&cloud.positions[3 * i]);
   const Eigen::Vector3f t = k.view_r * p + k.view_t;
-  if (t.z() <= 0.2f) {
+  if (t.z() <= kNearCull) {
     Cull(out, i);
     return;
   }
@@ -156,9 +157,11 @@ void PreprocessOne(const GaussianCloud& cloud, const FrameConstants& k, int i, P
       (j * k.view_r) * Eigen::Map<const Eigen::Matrix<float, 3, 3, Eigen::RowMajor>>(&rq[0][0]) *
       Eigen::Vector3f(cloud.scales[3 * i], cloud.scales[3 * i + 1], cloud.scales[3 * i + 2]).asDiagonal();
   const Eigen::Matrix2f cov = m * m.transpose();
-  const float a = cov(0, 0) + 0.3f, b = cov(0, 1), c = cov(1, 1) + 0.3f, det = a * c - b * b;
+  const float a = cov(0, 0) + kDilation, b = cov(0, 1), c = cov(1, 1) + kDilation, det = a * c - b * b;
   float opacity = cloud.opacities[i];
-  if (k.antialiased) opacity *= std::sqrt(std::max(0.005f * 0.005f, (cov(0, 0) * cov(1, 1) - b * b) / det));
+  if (k.antialiased) {
+    opacity *= std::sqrt(std::max(kMinCompensation * kMinCompensation, (cov(0, 0) * cov(1, 1) - b * b) / det));
+  }
   const float u = k.fx * t.x() * inv_z + k.cx, v = k.fy * t.y() * inv_z + k.cy;
   const SplatMath<float> math(a, b, c, det, opacity);
   const TileBox<float> box(k, u, v, math);
@@ -228,10 +231,10 @@ void PreprocessEight(const GaussianCloud& cloud, const FrameConstants& k, int i0
   const F8 cov00 = m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2];
   const F8 cov01 = m[0][0] * m[1][0] + m[0][1] * m[1][1] + m[0][2] * m[1][2];
   const F8 cov11 = m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2];
-  const F8 a = cov00 + 0.3f, c = cov11 + 0.3f, det = a * c - cov01 * cov01;
+  const F8 a = cov00 + kDilation, c = cov11 + kDilation, det = a * c - cov01 * cov01;
   F8 opacity = Eigen::Map<const F8>(&cloud.opacities[i0]);
   if (k.antialiased) {
-    opacity *= ((cov00 * cov11 - cov01 * cov01) / det).max(0.005f * 0.005f).sqrt();
+    opacity *= ((cov00 * cov11 - cov01 * cov01) / det).max(kMinCompensation * kMinCompensation).sqrt();
   }
   const F8 u = k.fx * tx * inv_z + k.cx, v = k.fy * ty * inv_z + k.cy;
   const F8 dx = px - k.cam_pos.x(), dy = py - k.cam_pos.y(), dz = pz - k.cam_pos.z();
@@ -250,7 +253,7 @@ void PreprocessEight(const GaussianCloud& cloud, const FrameConstants& k, int i0
                          tz, math.inv_a, math.det_conic, v - math.ey, v + math.ey, F8::Zero()};
   StoreRecords(fields, &out.records[i0]);
   std::memcpy(&out.depth_keys[i0], tz.data(), 8 * sizeof(float));
-  const auto visible = (tz > 0.2f) && (det > 0.0f) && (opacity >= 1.0f / 255.0f) && (box.x1 > box.x0) &&
+  const auto visible = (tz > kNearCull) && (det > 0.0f) && (opacity >= kMinAlpha) && (box.x1 > box.x0) &&
                        (box.y1 > box.y0);
   for (int l = 0; l < 8; ++l) {
     out.rects[i0 + l] = visible[l] ? TileRect{TileIndex(box.x0[l]), TileIndex(box.y0[l]), TileIndex(box.x1[l]),

@@ -12,6 +12,7 @@
 
 #include "core/render/internal/raster.h"
 #include "core/render/internal/transpose8.h"
+#include "core/render/render_constants.h"
 
 namespace gaia::render_internal {
 
@@ -167,8 +168,8 @@ struct BandBlender {
   // Blends the band's next m culled splats; false once every pixel of the band is done.
   bool Blend(const RasterScratch& scratch, int m) {
     const auto& r = scratch.row.f;
-    const V min_alpha = S::Set1(1.0f / 255.0f), max_alpha = S::Set1(0.99f);
-    const V cutoff = S::Set1(kLogMinAlpha - 1e-4f), t_min = S::Set1(1e-4f), one = S::Set1(1.0f);
+    const V min_alpha = S::Set1(kMinAlpha), max_alpha = S::Set1(kMaxAlpha);
+    const V cutoff = S::Set1(kLogMinAlpha - 1e-4f), t_min = S::Set1(kMinTransmittance), one = S::Set1(1.0f);
     for (int k = 0; k < m; ++k) {
       const V u = S::Set1(r[kBandU][k]), a2 = S::Set1(r[kBandA2][k]);
       V q1[kRows], q0[kRows];

@@ -7,11 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-namespace gaia::render_internal {
+#include "core/render/render_constants.h"
 
-inline constexpr int kTileSize = 16;
-// ln(1/255): α = exp(power + ln o) ≥ 1/255 ⇔ power + ln o ≥ kLogMinAlpha.
-inline constexpr float kLogMinAlpha = -5.541263545158426f;
+namespace gaia::render_internal {
 
 // What the raster reads of one splat: one cache line (the raster gathers records by index, so
 // a record split across two lines costs two misses).
