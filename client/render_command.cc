@@ -11,8 +11,8 @@
 #include "client/identity_choice.h"
 #include "client/output_format.h"
 #include "core/encode/gaussian_buffer.h"
+#include "core/head/flame_params_json.h"
 #include "core/io/file_bytes.h"
-#include "core/io/flame_params_json.h"
 #include "core/util/status_macros.h"
 
 namespace gaia::client {

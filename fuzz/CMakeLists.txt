@@ -9,7 +9,7 @@ endif()
 add_library(gaia_fuzz_parsers STATIC
   ${PROJECT_SOURCE_DIR}/core/io/file_bytes.cc ${PROJECT_SOURCE_DIR}/core/io/npy.cc
   ${PROJECT_SOURCE_DIR}/core/io/npz.cc ${PROJECT_SOURCE_DIR}/core/io/ply.cc
-  ${PROJECT_SOURCE_DIR}/core/io/splat.cc ${PROJECT_SOURCE_DIR}/core/io/flame_params_json.cc
+  ${PROJECT_SOURCE_DIR}/core/io/splat.cc ${PROJECT_SOURCE_DIR}/core/head/flame_params_json.cc
   ${PROJECT_SOURCE_DIR}/core/head/flame_params.cc ${PROJECT_SOURCE_DIR}/core/render/gaussian_cloud.cc
   ${PROJECT_SOURCE_DIR}/core/render/camera.cc
   ${PROJECT_SOURCE_DIR}/client/flame_track.cc ${PROJECT_SOURCE_DIR}/client/pose_fields.cc
@@ -45,7 +45,7 @@ gaia_fuzz_parser(npy core/io/npy.h "ParseNpy(text)")
 gaia_fuzz_parser(npz core/io/npz.h "ParseNpz(text)")
 gaia_fuzz_parser(ply core/io/ply.h "ParseGaussianPly(text)")
 gaia_fuzz_parser(splat core/io/splat.h "ParseSplat(text)")
-gaia_fuzz_parser(flame_params_json core/io/flame_params_json.h "ParseFlameParamsJson(text)")
+gaia_fuzz_parser(flame_params_json core/head/flame_params_json.h "ParseFlameParamsJson(text)")
 gaia_fuzz_parser(track_jsonl client/track_jsonl.h "client::ParseJsonlTrack(text)")
 gaia_fuzz_parser(track_csv client/track_csv.h "client::ParseCsvTrack(text)")
 gaia_fuzz_parser(render_set tools/render_set.h "ParseRenderSet(text)" ${PROJECT_SOURCE_DIR}/tools/render_set.cc)
@@ -57,7 +57,7 @@ gaia_fuzz_link(fuzz_track_npz)
 # Request validation: bytes as gaia.v1 requests, through server/proto_convert.
 add_executable(fuzz_request request_fuzz.cc ${PROJECT_SOURCE_DIR}/server/proto_convert.cc
                ${PROJECT_SOURCE_DIR}/core/generator/generator.cc
-               ${PROJECT_SOURCE_DIR}/core/generator/procedural/face_anchors.cc)
+               ${PROJECT_SOURCE_DIR}/core/head/face_anchors.cc)
 target_link_libraries(fuzz_request PRIVATE gaia_proto)
 gaia_fuzz_link(fuzz_request)
 

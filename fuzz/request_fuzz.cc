@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/generator/procedural/face_anchors.h"
+#include "core/head/face_anchors.h"
 #include "core/head/head_model.h"
 #include "fuzz/fuzz_check.h"
 #include "gaia/v1/avatar.pb.h"

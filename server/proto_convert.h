@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "core/generator/procedural/face_anchors.h"
+#include "core/head/face_anchors.h"
 #include "core/head/flame_params.h"
 #include "core/render/camera.h"
 #include "gaia/v1/avatar.pb.h"

@@ -6,12 +6,12 @@
 
 #include "absl/strings/str_format.h"
 #include "core/generator/neural/random_weights.h"
+#include "core/head/flame_params_json.h"
 #include "core/io/camera_json.h"
 #include "core/io/file_bytes.h"
-#include "core/io/flame_params_json.h"
 #include "core/io/ply.h"
-#include "core/uv/uv_bindings.h"
 #include "core/util/status_macros.h"
+#include "core/uv/uv_bindings.h"
 #include "tools/avatar_scene.h"
 #include "tools/render_ply_command.h"
 

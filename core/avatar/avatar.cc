@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "core/avatar/composition.h"
+#include "core/attributes/composition.h"
 #include "core/avatar/polar_rotation.h"
 #include "core/util/timing.h"
 

@@ -23,12 +23,12 @@
 
 #include <memory>
 
-#include "core/avatar/avatar_rig.h"
 #include "core/avatar/identity.h"
 #include "core/avatar/skinning_options.h"
 #include "core/generator/generator.h"
 #include "core/head/lbs.h"
 #include "core/render/gaussian_cloud.h"
+#include "core/uv/avatar_rig.h"
 #include "core/util/parallel.h"
 
 namespace gaia {

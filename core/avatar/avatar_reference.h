@@ -10,8 +10,8 @@
 //                          q = polar(T_g[:3,:3]) ⊗ q_T; s unchanged; SH band 1 rotated (option)
 #pragma once
 
-#include "core/avatar/activation.h"
-#include "core/avatar/attribute_maps.h"
+#include "core/attributes/activation.h"
+#include "core/attributes/attribute_maps.h"
 #include "core/avatar/skinning_options.h"
 #include "core/head/flame_params.h"
 #include "core/head/head_model.h"

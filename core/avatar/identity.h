@@ -10,8 +10,8 @@
 #include <memory>
 
 #include "absl/status/statusor.h"
-#include "core/avatar/avatar_rig.h"
-#include "core/avatar/lifted_attributes.h"
+#include "core/uv/avatar_rig.h"
+#include "core/attributes/lifted_attributes.h"
 #include "core/generator/generator.h"
 #include "core/util/parallel.h"
 

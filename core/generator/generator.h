@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "core/avatar/activation.h"
-#include "core/avatar/attribute_maps.h"
-#include "core/avatar/composition.h"
+#include "core/attributes/activation.h"
+#include "core/attributes/attribute_maps.h"
+#include "core/attributes/composition.h"
 
 namespace gaia {
 

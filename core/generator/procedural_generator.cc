@@ -4,13 +4,13 @@
 #include <cstring>
 
 #include "absl/strings/str_format.h"
-#include "core/avatar/identity.h"
 #include "core/generator/procedural/appearance_painter.h"
 #include "core/generator/procedural/expression_creases.h"
 #include "core/generator/procedural/identity_traits.h"
 #include "core/generator/procedural/shaped_vertices.h"
 #include "core/head/flame_params.h"
 #include "core/render/sh.h"
+#include "core/util/parallel.h"
 #include "core/util/status_macros.h"
 
 namespace gaia {

@@ -22,10 +22,10 @@
 
 #include <memory>
 
-#include "core/avatar/avatar_rig.h"
+#include "core/uv/avatar_rig.h"
 #include "core/generator/generator.h"
 #include "core/generator/procedural/crease_patterns.h"
-#include "core/generator/procedural/face_anchors.h"
+#include "core/head/face_anchors.h"
 #include "core/generator/procedural/texel_regions.h"
 #include "core/generator/procedural/texel_surface.h"
 

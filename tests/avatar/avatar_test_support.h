@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "core/avatar/avatar.h"
-#include "core/avatar/avatar_rig.h"
+#include "core/uv/avatar_rig.h"
 #include "core/avatar/identity.h"
 #include "core/generator/procedural_generator.h"
 #include "core/util/rng.h"

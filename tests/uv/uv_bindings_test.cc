@@ -5,7 +5,7 @@
 #include <set>
 
 #include "absl/strings/str_format.h"
-#include "core/avatar/avatar_rig.h"
+#include "core/uv/avatar_rig.h"
 #include "core/io/npy.h"
 #include "core/io/npz.h"
 #include "core/uv/bilinear.h"

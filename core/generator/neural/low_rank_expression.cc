@@ -5,7 +5,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
-#include "core/avatar/attribute_maps.h"
+#include "core/attributes/attribute_maps.h"
 #include "core/util/rng.h"
 #include "core/util/status_macros.h"
 

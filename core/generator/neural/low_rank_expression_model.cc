@@ -6,7 +6,7 @@
 
 #include "Eigen/Dense"
 #include "absl/strings/str_format.h"
-#include "core/avatar/attribute_maps.h"
+#include "core/attributes/attribute_maps.h"
 #include "core/util/parallel.h"
 
 namespace gaia {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "core/avatar/attribute_maps.h"
+#include "core/attributes/attribute_maps.h"
 #include "core/io/safetensors.h"
 #include "core/util/rng.h"
 

@@ -11,7 +11,7 @@
 // identity's look does not slide when β changes its shape.
 #pragma once
 
-#include "core/generator/procedural/face_anchors.h"
+#include "core/head/face_anchors.h"
 #include "core/generator/procedural/identity_traits.h"
 #include "core/generator/procedural/texel_regions.h"
 #include "core/generator/procedural/value_noise.h"

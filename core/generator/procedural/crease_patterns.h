@@ -16,7 +16,7 @@
 
 #include <array>
 
-#include "core/generator/procedural/face_anchors.h"
+#include "core/head/face_anchors.h"
 #include "core/util/math.h"
 
 namespace gaia {

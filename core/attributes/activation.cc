@@ -1,4 +1,4 @@
-#include "core/avatar/activation.h"
+#include "core/attributes/activation.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "core/avatar/lifted_attributes.h"
+#include "core/attributes/lifted_attributes.h"
 
 #include <algorithm>
 

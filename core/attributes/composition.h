@@ -18,8 +18,8 @@
 //             and moves its camera instead, which is this rigid turn of the whole head).
 #pragma once
 
-#include "core/avatar/activation.h"
-#include "core/avatar/lifted_attributes.h"
+#include "core/attributes/activation.h"
+#include "core/attributes/lifted_attributes.h"
 
 namespace gaia {
 

@@ -1,11 +1,10 @@
-#include "core/io/flame_params_json.h"
+#include "core/head/flame_params_json.h"
 
 #include <cmath>
-#include <fstream>
 #include <span>
-#include <sstream>
 
 #include "absl/strings/str_format.h"
+#include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"
 
@@ -86,11 +85,8 @@ absl::StatusOr<FlameParams> ParseFlameParamsJson(std::string_view text) {
 }
 
 absl::StatusOr<FlameParams> ReadFlameParamsJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrFormat("params: cannot open '%s'", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseFlameParamsJson(buffer.str());
+  ASSIGN_OR_RETURN(const std::string text, ReadFileBytes(path, "params"));
+  return ParseFlameParamsJson(text);
 }
 
 }  // namespace gaia

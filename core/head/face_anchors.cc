@@ -1,4 +1,4 @@
-#include "core/generator/procedural/face_anchors.h"
+#include "core/head/face_anchors.h"
 
 #include <algorithm>
 #include <string>

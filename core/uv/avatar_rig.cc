@@ -1,4 +1,4 @@
-#include "core/avatar/avatar_rig.h"
+#include "core/uv/avatar_rig.h"
 
 #include "core/util/status_macros.h"
 

@@ -1,4 +1,4 @@
-#include "core/avatar/composition.h"
+#include "core/attributes/composition.h"
 
 namespace gaia {
 

@@ -1,11 +1,11 @@
 // Attribute activations (Eq. 7–9) against GGHead's formulas in torch
 // (tests/reference/gaussian_activation_reference.py), and the inverses the procedural painter uses.
-#include "core/avatar/activation.h"
+#include "core/attributes/activation.h"
 
 #include <cstdlib>
 
 #include "absl/strings/str_format.h"
-#include "core/avatar/attribute_maps.h"
+#include "core/attributes/attribute_maps.h"
 #include "core/io/npy.h"
 #include "core/io/npz.h"
 #include "core/util/rng.h"

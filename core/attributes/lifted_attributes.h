@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "core/avatar/activation.h"
-#include "core/avatar/attribute_maps.h"
+#include "core/attributes/activation.h"
+#include "core/attributes/attribute_maps.h"
 #include "core/uv/bilinear.h"
 
 namespace gaia {

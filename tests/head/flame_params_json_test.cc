@@ -1,4 +1,4 @@
-#include "core/io/flame_params_json.h"
+#include "core/head/flame_params_json.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"

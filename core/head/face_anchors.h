@@ -1,10 +1,14 @@
 // File: face_anchors.h
 //
-// FaceAnchors: landmarks of a head model that the procedural painter places features by — eye
-// centres (the eye joints), eyeball radius, mouth centre and half-width (the "lips" region),
-// nose tip and base (the "nose" region) — and a head frame: origin between the eyes, unit the
-// interocular distance, axes the model's (y up, z forward, +x the subject's left). Painting in
-// head-frame coordinates q = (p − origin)/unit works on any FLAME-like head, whatever its scale.
+// FaceAnchors: landmarks of a head model — eye centres (the eye joints), eyeball radius, mouth
+// centre and half-width (the "lips" region), nose tip and base (the "nose" region) — and a head
+// frame: origin between the eyes, unit the interocular distance, axes the model's (y up, z
+// forward, +x the subject's left). They depend on the head alone: the procedural painter places
+// features by them (head-frame coordinates q = (p − origin)/unit work on any FLAME-like head,
+// whatever its scale), and every caller frames the default camera by them (FramingOrbit).
+//
+//   const FaceAnchors anchors = ComputeFaceAnchors(head);
+//   const Camera camera = OrbitCamera(FramingOrbit(anchors, /*yaw=*/0.3, /*pitch=*/0, 1.0), 512, 512);
 #pragma once
 
 #include <array>
