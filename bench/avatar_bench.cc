@@ -1,6 +1,6 @@
 // The avatar's per-identity and per-frame costs on the procedural head: identity creation
-// (procedural identity branch + lifting Ā), and one frame of expression + LBS + lift + skin
-// (Avatar::Animate), optionally followed by the 512² render. Arguments: UV resolution T, threads.
+// (procedural identity branch + lifting Ā), and one frame of LBS + expression + compose + lift +
+// skin (Avatar::Animate), optionally followed by the 512² render. Arguments: UV resolution T, threads.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -72,12 +72,14 @@ void BM_AvatarFrame(benchmark::State& state) {
     const AvatarTimings& t = avatar.timings();
     sum.lbs_ms += t.lbs_ms;
     sum.expression_ms += t.expression_ms;
+    sum.compose_ms += t.compose_ms;
     sum.lift_ms += t.lift_ms;
     sum.skin_ms += t.skin_ms;
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["lbs_ms"] = sum.lbs_ms / n;
   state.counters["expression_ms"] = sum.expression_ms / n;
+  state.counters["compose_ms"] = sum.compose_ms / n;
   state.counters["lift_ms"] = sum.lift_ms / n;
   state.counters["skin_ms"] = sum.skin_ms / n;
   state.counters["gaussians"] = rig->size();

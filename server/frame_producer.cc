@@ -23,7 +23,7 @@ absl::Status ProduceFrame(Executor& executor, StreamSession& s, const FlameParam
   const GaussianCloud& cloud = s.avatar->Animate(params);
   const AvatarTimings& t = s.avatar->timings();
   v1::StageTimings* timings = frame->mutable_timings();
-  timings->set_expression_ms(t.lbs_ms + t.expression_ms + t.lift_ms);
+  timings->set_expression_ms(t.lbs_ms + t.expression_ms + t.compose_ms + t.lift_ms);
   timings->set_skin_ms(t.skin_ms);
   frame->set_format(s.output.format);
   if (s.output.gaussians()) {

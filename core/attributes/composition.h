@@ -1,10 +1,11 @@
 // File: composition.h
 //
 // How a frame combines Ā and δA into Gaussians, chosen by the generator (Generator::composition;
-// the neural generator reads its weight file's `composition` metadata):
+// the neural generator reads its weight file's `composition` metadata) and carried out by the
+// avatar's compose unit (core/avatar/compose.h):
 //
-//   kGaiaEq6  GAIA: A = Ā + M ⊙ δA on raw values inside the rig's face mask, then Eq. 7–9, and
-//             every Gaussian skinned (Eq. 10)                                     (avatar.h)
+//   kGaiaEq6  GAIA: A = Ā + M ⊙ δA on raw values inside the rig's face mask (Eq. 6), then lift
+//             (Eq. 7–9) and skin every Gaussian (Eq. 10)
 //   kAgora    AGORA's DGGHEAD (_apply_gaussian_attribute_activation; flame-and-uv-gaussians.md §3),
 //             on a = I(Ā), d = I(δA) sampled at every Gaussian (δA is written at every texel):
 //               offset = γ_p·tanh(a_p) + 0.1·γ_p·tanh(d_p)
@@ -18,16 +19,8 @@
 //             and moves its camera instead, which is this rigid turn of the whole head).
 #pragma once
 
-#include "core/attributes/activation.h"
-#include "core/attributes/lifted_attributes.h"
-
 namespace gaia {
 
 enum class Composition { kGaiaEq6, kAgora };
-
-inline constexpr float kAgoraDeformPositionScale = 0.1f;
-
-// kAgora's per-Gaussian rule: a, d the 22 sampled raw channels of Ā and δA, into slot g of out.
-void ComposeAgoraGaussian(const float* a, const float* d, const ActivationConstants& k, int g, LiftedAttributes& out);
 
 }  // namespace gaia

@@ -1,20 +1,22 @@
 // File: avatar.h
 //
-// Avatar: one animated identity (head model + bindings + cached identity) → per frame
+// Avatar: one animated identity (head model + rig + cached identity). Animate wires the
+// per-frame units, each a file of its own beside its plain twin in avatar_reference.h:
 //
-//   LBS of (β of the identity, ψ, θ, eyelids, t)            → V_T, A_j, T_v      (Eq. 2–3)
-//   expression branch δA = B_e(w_s, ψ)                                            (Eq. 5)
-//   A = Ā + M ⊙ δA, lifted only where a Gaussian reads M                          (Eq. 6–9)
-//   μ_T = I'(V_T) + offset; T_g = Σ_k b_k T_v[v_k] (= Σ_j W_gj A_j); μ = T_g·[μ_T; 1] + eyelids
-//   + t; q = polar(T_g) ⊗ q_T; SH band 1 rotated by polar(T_g)                    (Eq. 10)
+//   LBS                 V_T, A_j, T_v of (β of the identity, ψ, θ, eyelids, t)   (Eq. 2–3)  head/lbs.h
+//   expression branch   δA = B_e(w_s, ψ)                                         (Eq. 5)   generator.h
+//   ComposeMaps         A = Ā + M ⊙ δA                                           (Eq. 6)   compose.h
+//   Lift                G_T: I(A, t_g) activated, μ_T = I'(V_T) + offset          (Eq. 7–9) lift.h
+//   Skin                G = S(G_T, J, θ, W_g)                                    (Eq. 10)  skin.h
 //
-// With Composition::kAgora (composition.h) the lift and skinning steps are AGORA's instead: every
-// Gaussian is recomposed from I(Ā) and I(δA), μ = I'(V_posed) + R₀·offset, q = q(R₀) ⊗ q.
+// With Composition::kAgora (core/attributes/composition.h) ComposeAgora and SkinAgora take the
+// place of the last three: every Gaussian is recomposed from I(Ā) and I(δA), μ = I'(V_posed) +
+// R₀·offset, q = q(R₀) ⊗ q.
 //
-// → a GaussianCloud (SH degree 1) for the renderer. Gaussians outside M's reach take Ā's lifted
-// attributes from the identity unchanged, so they are bit-identical across expressions. No
-// allocation per frame once constructed. Not thread-safe: one Avatar per stream; the pool may be
-// shared with other work that does not run concurrently with Animate.
+// → a GaussianCloud (SH degree 1) for the renderer. Gaussians outside M's reach keep Ā's lifted
+// attributes from the identity, so they are bit-identical across expressions. No allocation per
+// frame once constructed. Not thread-safe: one Avatar per stream; the pool may be shared with
+// other work that does not run concurrently with Animate.
 //
 //   Avatar avatar(rig, identity, generator, &pool);
 //   const GaussianCloud& cloud = avatar.Animate(frame);
@@ -23,7 +25,12 @@
 
 #include <memory>
 
+#include "core/attributes/activation.h"
+#include "core/attributes/attribute_maps.h"
+#include "core/attributes/composition.h"
+#include "core/avatar/compose.h"
 #include "core/avatar/identity.h"
+#include "core/avatar/lift.h"
 #include "core/avatar/skinning_options.h"
 #include "core/generator/generator.h"
 #include "core/head/lbs.h"
@@ -33,9 +40,10 @@
 
 namespace gaia {
 
-// Wall-clock split of the last Animate call, milliseconds.
+// Wall-clock split of the last Animate call, milliseconds (kAgora: compose_ms covers ComposeAgora,
+// lift_ms is 0).
 struct AvatarTimings {
-  double lbs_ms = 0, expression_ms = 0, lift_ms = 0, skin_ms = 0;
+  double lbs_ms = 0, expression_ms = 0, compose_ms = 0, lift_ms = 0, skin_ms = 0;
 };
 
 class Avatar {
@@ -54,9 +62,9 @@ class Avatar {
   const AvatarRig& rig() const { return *rig_; }
 
  private:
-  void LiftExpressionGaussians();
-  void Skin(const FlameParams& frame);
-  void ComposeAgora();
+  // This frame's parameters with the identity's β.
+  void SetFrame(const FlameParams& frame);
+  ExpressionInput ExpressionInputOfFrame() const;
 
   std::shared_ptr<const AvatarRig> rig_;
   std::shared_ptr<const Identity> identity_;
@@ -69,8 +77,9 @@ class Avatar {
   FlameParams params_;          // the frame with the identity's β
   PosedHead posed_;
   AttributeMaps delta_;         // δA
-  LiftedAttributes lifted_;     // this frame's lifted attributes (identity's outside M)
-  GaussianCloud cloud_;
+  ComposedMaps composed_;       // A on M
+  TemplateGaussians templ_;     // G_T
+  GaussianCloud cloud_;         // G
   AvatarTimings timings_;
 };
 

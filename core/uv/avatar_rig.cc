@@ -46,6 +46,12 @@ std::shared_ptr<const AvatarRig> AssembleAvatarRig(std::shared_ptr<const HeadMod
   rig->bindings = std::move(bindings);
   rig->map_bindings = std::move(map_bindings);
   rig->masks = BuildUvMasks(*head, *rig->map_bindings);
+  rig->mask_slot.assign(rig->masks.face.size(), -1);
+  for (int t = 0; t < static_cast<int>(rig->masks.face.size()); ++t) {
+    if (!rig->masks.face[t]) continue;
+    rig->mask_slot[t] = static_cast<int>(rig->mask_texels.size());
+    rig->mask_texels.push_back(t);
+  }
   rig->taps = BindingTaps(*rig->bindings, rig->map_resolution());
   for (int g = 0; g < rig->bindings->size(); ++g) {
     if (ReadsMask(rig->taps[g], rig->masks.face)) rig->expression_gaussians.push_back(g);

@@ -2,7 +2,8 @@
 //
 // AvatarRig: what every identity on one head model and map resolution shares — the head, the
 // UV bindings of the Gaussians (sample grid) and of the maps, the masks M / mouth / eyeballs on
-// the map grid, each Gaussian's bilinear taps into the maps, and its skinning data (Eq. 10):
+// the map grid (and M's texels as a list), each Gaussian's bilinear taps into the maps, and its
+// skinning data (Eq. 10):
 // blend weights W_g = Σ_k b_k·W[v_k], whether W_g is a single joint, the nearest vertex for the
 // ablation, and the interpolated eyelid blendshapes. Built once, shared read-only.
 //
@@ -33,6 +34,8 @@ struct AvatarRig {
   std::shared_ptr<const UvBindings> bindings;      // Gaussians (sample grid)
   std::shared_ptr<const UvBindings> map_bindings;  // texels of the maps (same object when equal)
   UvMasks masks;                                   // on the map grid
+  std::vector<int> mask_texels;                    // texels of M, increasing: what Eq. 6 composes
+  std::vector<int> mask_slot;                      // [T·T] index into mask_texels, −1 outside M
   std::vector<BilinearTaps> taps;                  // [G] into the maps
   // Gaussians whose taps read a texel of M: the only ones an expression can change (Eq. 6).
   std::vector<int> expression_gaussians;

@@ -1,6 +1,6 @@
 // File: agora_composition_test.cc
 //
-// AGORA's composition rules (core/attributes/composition.h):
+// AGORA's composition rules (core/attributes/composition.h; ComposeAgora, core/avatar/compose.h):
 //
 //   GaussianRulesMatchTorch        ComposeAgoraGaussian on 1000 random raw (Ā, δA) pairs against
 //                                  the torch reference tests/reference/agora_composition_reference.py
@@ -19,6 +19,7 @@
 
 #include "core/attributes/composition.h"
 #include "core/avatar/avatar.h"
+#include "core/avatar/compose.h"
 #include "core/avatar/identity.h"
 #include "core/generator/neural/neural_generator.h"
 #include "core/head/head_model_source.h"
