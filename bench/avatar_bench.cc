@@ -1,13 +1,13 @@
 // The avatar's per-identity and per-frame costs on the procedural head: identity creation
 // (procedural identity branch + lifting Ā), and one frame of LBS + expression + compose + lift +
-// skin (Avatar::Animate), optionally followed by the 512² render. Arguments: UV resolution T, threads.
+// skin (Avatar::Animate), optionally followed by the 512² render on the same thread pool.
+// Arguments: UV resolution T, threads.
 #include <benchmark/benchmark.h>
 
+#include <map>
 #include <memory>
 
-#include "core/avatar/avatar.h"
-#include "core/generator/procedural_generator.h"
-#include "core/head/procedural_head.h"
+#include "core/avatar/avatar_model.h"
 #include "core/render/camera.h"
 #include "core/render/renderer.h"
 #include "core/util/rng.h"
@@ -15,10 +15,16 @@
 namespace gaia {
 namespace {
 
-std::shared_ptr<const AvatarRig> Rig(int t) {
-  static AvatarRigCache cache;
-  static const auto head = std::make_shared<const HeadModel>(ProceduralHead());
-  return *cache.Get(head, t, t);
+// The embedded default (procedural head and generator) at T, assembled once.
+const AvatarModel& Model(int t) {
+  static std::map<int, std::unique_ptr<AvatarModel>> models;
+  std::unique_ptr<AvatarModel>& model = models[t];
+  if (!model) {
+    AvatarModelOptions options;
+    options.uv_resolution = t;
+    model = *AvatarModel::Load(options);
+  }
+  return *model;
 }
 
 IdentitySpec Spec(uint64_t seed) {
@@ -45,24 +51,22 @@ FlameParams Frame(int i) {
 }
 
 void BM_CreateIdentity(benchmark::State& state) {
-  const auto rig = Rig(static_cast<int>(state.range(0)));
-  ProceduralGenerator generator(rig);
+  const AvatarModel& model = Model(static_cast<int>(state.range(0)));
   ThreadPool pool(static_cast<int>(state.range(1)));
   uint64_t seed = 0;
   for (auto _ : state) {
-    auto identity = CreateIdentity(*rig, generator, Spec(seed++), &pool);
+    auto identity = model.NewIdentity(Spec(seed++), &pool);
     benchmark::DoNotOptimize(identity);
   }
-  state.counters["gaussians"] = rig->size();
+  state.counters["gaussians"] = model.rig().size();
 }
 BENCHMARK(BM_CreateIdentity)->Args({256, 1})->Args({256, 2})->Args({512, 2})->Unit(benchmark::kMillisecond);
 
 void BM_AvatarFrame(benchmark::State& state) {
-  const auto rig = Rig(static_cast<int>(state.range(0)));
-  ProceduralGenerator generator(rig);
+  const AvatarModel& model = Model(static_cast<int>(state.range(0)));
   ThreadPool pool(static_cast<int>(state.range(1)));
-  auto identity = *CreateIdentity(*rig, generator, Spec(1), &pool);
-  Avatar avatar(rig, identity, generator, &pool);
+  const std::unique_ptr<Avatar> avatar_owner = model.NewAvatar(*model.NewIdentity(Spec(1), &pool), &pool);
+  Avatar& avatar = *avatar_owner;
   std::vector<FlameParams> frames;
   for (int i = 0; i < 16; ++i) frames.push_back(Frame(i));
   AvatarTimings sum;
@@ -82,18 +86,16 @@ void BM_AvatarFrame(benchmark::State& state) {
   state.counters["compose_ms"] = sum.compose_ms / n;
   state.counters["lift_ms"] = sum.lift_ms / n;
   state.counters["skin_ms"] = sum.skin_ms / n;
-  state.counters["gaussians"] = rig->size();
+  state.counters["gaussians"] = model.rig().size();
 }
 BENCHMARK(BM_AvatarFrame)->Args({256, 1})->Args({256, 2})->Args({512, 1})->Args({512, 2})->Unit(benchmark::kMillisecond);
 
 // Animate + render at 512² (the whole per-frame core work of a stream, before encoding).
 void BM_AvatarFrameAndRender(benchmark::State& state) {
-  const auto rig = Rig(static_cast<int>(state.range(0)));
-  ProceduralGenerator generator(rig);
+  const AvatarModel& model = Model(static_cast<int>(state.range(0)));
   ThreadPool pool(2);
-  auto identity = *CreateIdentity(*rig, generator, Spec(1), &pool);
-  Avatar avatar(rig, identity, generator, &pool);
-  Renderer renderer(2);
+  const std::unique_ptr<Avatar> avatar = model.NewAvatar(*model.NewIdentity(Spec(1), &pool), &pool);
+  Renderer renderer(&pool);
   OrbitParams orbit;
   orbit.radius = 1.45;
   orbit.target = Vec3d(0, -0.007, 0.004);
@@ -101,7 +103,7 @@ void BM_AvatarFrameAndRender(benchmark::State& state) {
   RenderOutput out;
   int i = 0;
   for (auto _ : state) {
-    renderer.Render(avatar.Animate(Frame(i++ % 16)), camera, RenderOptions{}, out);
+    renderer.Render(avatar->Animate(Frame(i++ % 16)), camera, RenderOptions{}, out);
     benchmark::DoNotOptimize(out.rgb.data());
   }
 }

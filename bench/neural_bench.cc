@@ -228,7 +228,7 @@ void BM_LowRankExpressionError(benchmark::State& state) {
       demo_exact.push_back(delta.values);
     }
     std::vector<std::vector<float>> exact_images;
-    Renderer renderer(2);
+    Renderer renderer(&pool);
     OrbitParams orbit;
     orbit.radius = 1.45;
     orbit.target = Vec3d(0, -0.007, 0.004);

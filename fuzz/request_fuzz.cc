@@ -7,11 +7,11 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/generator/procedural_generator.h"
 #include "core/head/face_anchors.h"
 #include "core/head/head_model.h"
 #include "fuzz/fuzz_check.h"
 #include "gaia/v1/avatar.pb.h"
-#include "server/avatar_runtime.h"
 #include "server/proto_convert.h"
 
 namespace gaia {

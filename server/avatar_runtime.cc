@@ -4,60 +4,32 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "absl/strings/str_format.h"
-#include "core/generator/neural/low_rank_expression.h"
-#include "core/head/head_model_source.h"
 #include "core/io/file_bytes.h"
-#include "core/io/safetensors.h"
-#include "server/identity_id.h"
 #include "core/util/status_macros.h"
+#include "server/identity_id.h"
 
 namespace gaia {
 
 absl::StatusOr<std::unique_ptr<AvatarRuntime>> AvatarRuntime::Create(const ServerOptions& options) {
-  if (options.generator != "procedural" && options.generator != "neural") {
-    return absl::InvalidArgumentError("--generator: '" + options.generator + "', must be procedural or neural");
-  }
-  if ((options.generator == "neural") != !options.weights.empty()) {
-    return absl::InvalidArgumentError(options.generator == "neural"
-                                          ? "--weights: the neural generator needs a weight file"
-                                          : "--weights: the procedural generator takes no weights");
+  const AvatarModelOptions model_options{.head_model = options.head_model,
+                                         .uv_resolution = options.uv_resolution,
+                                         .generator = options.generator,
+                                         .weights = options.weights,
+                                         .expression_approx = options.expression_approx};
+  // The fingerprint hashes the weight file, so different weights never share identity ids.
+  std::string weight_bytes;
+  if (options.generator == "neural" && !options.weights.empty()) {
+    ASSIGN_OR_RETURN(weight_bytes, ReadFileBytes(options.weights, "--weights"));
   }
   std::unique_ptr<AvatarRuntime> rt(new AvatarRuntime());
   rt->options_ = options;
-  ASSIGN_OR_RETURN(auto head, LoadHeadModel(options.head_model));
-  ASSIGN_OR_RETURN(rt->rig_, BuildAvatarRig(head, options.uv_resolution, options.uv_resolution));
-  rt->procedural_ = std::make_unique<ProceduralGenerator>(rt->rig_);
-  rt->generator_ = rt->procedural_.get();
-  int z_dim = kProceduralZDim;
-  if (options.generator == "neural") {
-    // The fingerprint hashes the weight file, so different weights never share identity ids.
-    ASSIGN_OR_RETURN(const std::string bytes, ReadFileBytes(options.weights, "--weights"));
-    auto st = ParseSafetensors({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
-    if (!st.ok()) return WithPath(st.status(), options.weights);
-    auto neural = NeuralGenerator::Load(
-        *st, {.n_shape = head->n_shape, .backend = nullptr, .uv_displacement = nullptr, .head = head.get()});
-    if (!neural.ok()) return WithPath(neural.status(), options.weights);
-    rt->neural_ = std::move(*neural);
-    if (rt->neural_->resolution() != options.uv_resolution) {
-      return absl::InvalidArgumentError(absl::StrFormat("--uv-resolution: %d, but the weights write %d² maps",
-                                                        options.uv_resolution, rt->neural_->resolution()));
-    }
-    rt->generator_ = rt->neural_.get();
-    ASSIGN_OR_RETURN(auto approx, ParseExpressionApprox(options.expression_approx, rt->neural_->expr_dim() + 5));
-    if (approx) {
-      rt->approx_ = std::make_unique<LowRankExpressionGenerator>(*rt->neural_, rt->neural_->expr_dim(), *approx);
-      rt->generator_ = rt->approx_.get();
-    }
-    z_dim = rt->neural_->z_dim();
-    rt->fingerprint_ = ModelFingerprint(*head, "neural:" + Sha256Hex(bytes), kNeuralGeneratorVersion, options.uv_resolution);
-  } else {
-    if (options.expression_approx != "none") {
-      return absl::InvalidArgumentError("--expression-approx: '" + options.expression_approx + "' needs --generator neural");
-    }
-    rt->fingerprint_ = ModelFingerprint(*head, options.generator, kProceduralGeneratorVersion, options.uv_resolution);
-  }
-  rt->limits_ = ServerLimits{head->n_shape, head->n_expr, z_dim, options.max_resolution, {options.generator}};
+  ASSIGN_OR_RETURN(rt->model_, AvatarModel::Load(model_options, weight_bytes));
+  const HeadModel& head = rt->model_->head();
+  rt->fingerprint_ = rt->model_->neural()
+                         ? ModelFingerprint(head, "neural:" + Sha256Hex(weight_bytes), kNeuralGeneratorVersion,
+                                            options.uv_resolution)
+                         : ModelFingerprint(head, options.generator, kProceduralGeneratorVersion, options.uv_resolution);
+  rt->limits_ = ServerLimits{head.n_shape, head.n_expr, rt->model_->z_dim(), options.max_resolution, {options.generator}};
   rt->registry_ = std::make_unique<IdentityRegistry>(options.data_dir, rt->fingerprint_);
   std::vector<std::string> skipped;
   RETURN_IF_ERROR(rt->registry_->Load(&skipped));
@@ -75,7 +47,7 @@ absl::StatusOr<std::shared_ptr<const Identity>> AvatarRuntime::IdentityFor(const
   if (!spec) return absl::NotFoundError("identity_id: no identity '" + id + "' (CreateIdentity first)");
   return cache_->Get(id, [&]() {
     const auto start = std::chrono::steady_clock::now();
-    auto identity = CreateIdentity(*rig_, *generator_, spec->spec, executor_->pool());
+    auto identity = model_->NewIdentity(spec->spec, executor_->pool());
     metrics_->identity_generate.Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     return identity;
   });
@@ -84,14 +56,14 @@ absl::StatusOr<std::shared_ptr<const Identity>> AvatarRuntime::IdentityFor(const
 std::unique_ptr<Avatar> AvatarRuntime::NewAvatar(std::shared_ptr<const Identity> identity, bool gaussian_output) {
   SkinningOptions skinning;
   skinning.rotate_sh = !gaussian_output;
-  return std::make_unique<Avatar>(rig_, std::move(identity), *generator_, executor_->pool(), skinning);
+  return model_->NewAvatar(std::move(identity), executor_->pool(), skinning);
 }
 
 ImageEncoding AvatarRuntime::Encoding(const std::string& identity_id, const OutputSpec& output) const {
   ImageEncoding e;
   e.format = output.format == v1::PNG ? ImageFormat::kPng : ImageFormat::kJpeg;
   e.jpeg_quality = output.jpeg_quality;
-  e.digital_source_type = neural_ ? kDigitalSourceTrainedAlgorithmic : kDigitalSourceAlgorithmic;
+  e.digital_source_type = model_->neural() ? kDigitalSourceTrainedAlgorithmic : kDigitalSourceAlgorithmic;
   e.identity_id = identity_id;
   e.model_fingerprint = fingerprint_;
   return e;
@@ -101,14 +73,14 @@ void AvatarRuntime::FillIdentity(const std::string& id, const ServerIdentitySpec
   out->set_id(id);
   SpecToProto(spec, out->mutable_spec());
   out->set_model_fingerprint(fingerprint_);
-  out->set_gaussians(rig_->size());
+  out->set_gaussians(rig().size());
   const size_t bytes = cache_->BytesOf(id);
   out->set_cached(bytes > 0);
   out->set_cached_bytes(static_cast<int64_t>(bytes));
 }
 
 void AvatarRuntime::FillModelInfo(v1::ModelInfo* out) const {
-  const HeadModel& head = *rig_->head;
+  const HeadModel& head = model_->head();
   out->set_head_model(options_.head_model == "procedural" ? "procedural"
                                                           : std::filesystem::path(options_.head_model).filename().string());
   out->set_model_fingerprint(fingerprint_);
@@ -119,7 +91,7 @@ void AvatarRuntime::FillModelInfo(v1::ModelInfo* out) const {
   out->add_generators(options_.generator);
   out->set_z_dim(limits_.z_dim);
   out->set_uv_resolution(options_.uv_resolution);
-  out->set_gaussians(rig_->size());
+  out->set_gaussians(rig().size());
   out->set_max_resolution(options_.max_resolution);
   out->set_max_streams(options_.max_streams);
   out->set_max_message_bytes(options_.max_message_bytes);

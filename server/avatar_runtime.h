@@ -1,8 +1,9 @@
 // File: avatar_runtime.h
 //
-// AvatarRuntime: what every RPC shares — the head model and its rig, the generator, the model
-// fingerprint, the identity registry and cache, the executor — and the core-facing operations
-// the handlers need (identity lookup with transparent regeneration, avatars, image provenance).
+// AvatarRuntime: what every RPC shares — the avatar model (head model, rig, generator, face
+// anchors: core/avatar/avatar_model.h), the model fingerprint, the identity registry and cache,
+// the executor — and the core-facing operations the handlers need (identity lookup with
+// transparent regeneration, avatars, image provenance).
 #pragma once
 
 #include <memory>
@@ -10,9 +11,9 @@
 
 #include "absl/status/statusor.h"
 #include "core/avatar/avatar.h"
+#include "core/avatar/avatar_model.h"
 #include "core/encode/image_encoder.h"
-#include "core/generator/procedural_generator.h"
-#include "core/generator/neural/neural_generator.h"
+#include "core/head/face_anchors.h"
 #include "gaia/v1/avatar.pb.h"
 #include "server/executor.h"
 #include "server/identity_cache.h"
@@ -24,7 +25,6 @@
 namespace gaia {
 
 inline constexpr int kProceduralGeneratorVersion = 1;
-inline constexpr int kProceduralZDim = 512;
 inline constexpr int kNeuralGeneratorVersion = 1;
 
 class AvatarRuntime {
@@ -34,9 +34,9 @@ class AvatarRuntime {
   const ServerOptions& options() const { return options_; }
   const ServerLimits& limits() const { return limits_; }
   const std::string& fingerprint() const { return fingerprint_; }
-  const AvatarRig& rig() const { return *rig_; }
-  // Framing anchors come from the procedural generator (they depend on the head only).
-  const FaceAnchors& anchors() const { return procedural_->anchors(); }
+  const AvatarModel& model() const { return *model_; }
+  const AvatarRig& rig() const { return model_->rig(); }
+  const FaceAnchors& anchors() const { return model_->anchors(); }
   IdentityRegistry& registry() { return *registry_; }
   IdentityCache& cache() { return *cache_; }
   Executor& executor() { return *executor_; }
@@ -57,11 +57,7 @@ class AvatarRuntime {
   ServerOptions options_;
   ServerLimits limits_;
   std::string fingerprint_;
-  std::shared_ptr<const AvatarRig> rig_;
-  std::unique_ptr<ProceduralGenerator> procedural_;
-  std::unique_ptr<NeuralGenerator> neural_;  // --generator neural
-  std::unique_ptr<Generator> approx_;        // wraps neural_ for --expression-approx lowrank:K
-  const Generator* generator_ = nullptr;     // the one identities come from
+  std::unique_ptr<AvatarModel> model_;
   std::unique_ptr<IdentityRegistry> registry_;
   std::unique_ptr<IdentityCache> cache_;
   std::unique_ptr<ServerMetrics> metrics_;

@@ -2,7 +2,7 @@
 
 namespace gaia {
 
-Executor::Executor(int threads) : pool_(threads), renderer_(threads), thread_([this] { Loop(); }) {}
+Executor::Executor(int threads) : pool_(threads), renderer_(&pool_), thread_([this] { Loop(); }) {}
 
 Executor::~Executor() {
   {

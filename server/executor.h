@@ -1,8 +1,9 @@
 // File: executor.h
 //
 // Executor: the one thread that runs all heavy work — identity generation, unary renders and
-// stream frames — with a shared thread pool and renderer for the parallel parts, so every frame
-// uses all --threads cores and concurrent work never oversubscribes them. Work items are
+// stream frames — with one thread pool for every parallel part (the avatar's stages and the
+// renderer, which runs on it), so every frame uses all --threads cores and concurrent work never
+// oversubscribes them. Work items are
 // scheduled round-robin: a stream re-queues itself at the back after each frame, so streams
 // share the executor fairly and a unary request waits at most one frame per stream.
 #pragma once
@@ -42,7 +43,7 @@ class Executor {
   void Loop();
 
   ThreadPool pool_;
-  Renderer renderer_;
+  Renderer renderer_;  // on pool_
   ImageEncoder image_encoder_;
   mutable std::mutex mu_;
   std::condition_variable cv_;

@@ -1,14 +1,15 @@
 // File: avatar_scene.h
 //
-// AvatarScene: the offline tools' avatar pipeline in one object — head model, rig at UV
-// resolution T, generator (procedural, or neural from a weight file), a thread pool, a
-// renderer — plus the default framing (an orbit camera around the head, from the procedural
-// generator's face anchors, which depend on the head only).
+// AvatarScene: the offline tools' avatar pipeline in one object — the avatar model (head model,
+// rig at UV resolution T, generator: procedural, or neural from a weight file; see
+// core/avatar/avatar_model.h), one thread pool for the avatar and the renderer, and the default
+// framing (an orbit camera around the head, from the head's face anchors).
 //
 //   ASSIGN_OR_RETURN(auto scene, AvatarScene::Create("procedural", 256));
 //   ASSIGN_OR_RETURN(auto neural, AvatarScene::Create("procedural", 256, "neural", "g.safetensors"));
 //   ASSIGN_OR_RETURN(auto identity, scene->NewIdentity({.seed = 7}));
-//   Avatar avatar = scene->Animate(identity);
+//   auto avatar = scene->NewAvatar(identity);
+//   RgbImage image = scene->Render(avatar->Animate(frame), camera, Vec3f::Ones());
 #pragma once
 
 #include <memory>
@@ -16,8 +17,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/avatar/avatar.h"
-#include "core/generator/neural/neural_generator.h"
-#include "core/generator/procedural_generator.h"
+#include "core/avatar/avatar_model.h"
 #include "core/render/camera.h"
 #include "core/render/renderer.h"
 #include "core/util/parallel.h"
@@ -42,19 +42,15 @@ class AvatarScene {
   OrbitParams DefaultOrbit(double yaw, double pitch, double radius_scale = 1.0) const;
   RgbImage Render(const GaussianCloud& cloud, const Camera& camera, const Vec3f& background);
 
-  const AvatarRig& rig() const { return *rig_; }
-  const Generator& generator() const {
-    return approx_ ? *approx_ : neural_ ? *neural_ : static_cast<const Generator&>(*generator_);
-  }
+  const AvatarModel& model() const { return *model_; }
+  const AvatarRig& rig() const { return model_->rig(); }
+  const Generator& generator() const { return model_->generator(); }
 
  private:
   AvatarScene() = default;
-  std::shared_ptr<const AvatarRig> rig_;
-  std::unique_ptr<ProceduralGenerator> generator_;
-  std::unique_ptr<NeuralGenerator> neural_;  // set for --generator neural
-  std::unique_ptr<Generator> approx_;        // wraps neural_ for --expression-approx lowrank:K
+  std::unique_ptr<AvatarModel> model_;
   std::unique_ptr<ThreadPool> pool_;
-  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<Renderer> renderer_;  // on pool_
   RenderOutput output_;
 };
 

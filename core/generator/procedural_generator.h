@@ -31,6 +31,10 @@
 
 namespace gaia {
 
+// The length of an explicit latent z the procedural generator takes (it is hashed to a seed);
+// that of the usual StyleGAN mapping input.
+inline constexpr int kProceduralZDim = 512;
+
 class ProceduralGenerator : public Generator {
  public:
   explicit ProceduralGenerator(std::shared_ptr<const AvatarRig> rig);

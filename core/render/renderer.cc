@@ -9,19 +9,20 @@
 #include "core/render/internal/preprocess.h"
 #include "core/render/internal/raster.h"
 #include "core/render/render_constants.h"
-#include "core/util/parallel.h"
 #include "core/util/timing.h"
 
 namespace gaia {
 
 struct Renderer::Impl {
-  Impl(int threads, RasterKernel choice) : pool(threads), scratch(pool.num_threads()) {
+  Impl(std::unique_ptr<ThreadPool> own, ThreadPool* borrowed, RasterKernel choice)
+      : owned_pool(std::move(own)), pool(borrowed ? *borrowed : *owned_pool), scratch(pool.num_threads()) {
     const bool avx512 = choice != RasterKernel::kAvx2 && render_internal::CpuHasAvx512();
     kernel = avx512 ? render_internal::RasterTileAvx512() : render_internal::RasterTileAvx2();
     kernel_name = avx512 ? "avx512" : "avx2";
   }
 
-  ThreadPool pool;
+  std::unique_ptr<ThreadPool> owned_pool;  // null when the pool is borrowed
+  ThreadPool& pool;
   // Per-frame buffers, reused. (The preprocess writes the records with streaming stores, so
   // rewriting the lines the previous frame's raster read on both cores costs no ownership
   // transfers: two alternating sets, the earlier remedy, no longer paid.)
@@ -33,8 +34,9 @@ struct Renderer::Impl {
   const char* kernel_name;
 };
 
+Renderer::Renderer(ThreadPool* pool, RasterKernel kernel) : impl_(std::make_unique<Impl>(nullptr, pool, kernel)) {}
 Renderer::Renderer(int num_threads, RasterKernel kernel)
-    : impl_(std::make_unique<Impl>(num_threads, kernel)) {}
+    : impl_(std::make_unique<Impl>(std::make_unique<ThreadPool>(num_threads), nullptr, kernel)) {}
 Renderer::~Renderer() = default;
 
 const char* Renderer::kernel_name() const { return impl_->kernel_name; }

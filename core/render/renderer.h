@@ -10,9 +10,12 @@
 // Renderer (binned with one radix sort by depth, SIMD across pixels — AVX2, or AVX-512 when the
 // CPU has it —, exact per-row culling, multithreaded over tiles, buffers reused across frames).
 //
-//   Renderer renderer;              // one per thread that renders; owns its scratch buffers
+//   Renderer renderer(&pool);       // one per thread that renders; owns its scratch buffers
 //   RenderOutput out;
 //   renderer.Render(cloud, camera, RenderOptions{}, out);
+//
+// The parallel stages run on a ThreadPool handed to the renderer, so one pool serves the whole
+// frame (avatar and render) of a service or tool; a renderer made with a thread count owns one.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +24,7 @@
 #include "core/render/camera.h"
 #include "core/render/gaussian_cloud.h"
 #include "core/render/render_types.h"
+#include "core/util/parallel.h"
 
 namespace gaia {
 
@@ -37,7 +41,9 @@ enum class RasterKernel { kAuto, kAvx2, kAvx512 };
 
 class Renderer {
  public:
-  // num_threads = 0: all hardware threads.
+  // Runs on `pool` (borrowed: it must outlive the renderer and not run other work during Render).
+  explicit Renderer(ThreadPool* pool, RasterKernel kernel = RasterKernel::kAuto);
+  // On a pool of its own of num_threads (0: all hardware threads).
   explicit Renderer(int num_threads = 0, RasterKernel kernel = RasterKernel::kAuto);
   ~Renderer();
   Renderer(const Renderer&) = delete;
