@@ -38,8 +38,9 @@ add_library(gaia_arch INTERFACE)
 target_compile_options(gaia_arch INTERFACE ${GAIA_ARCH_FLAGS})
 
 add_subdirectory(core)
-add_subdirectory(tools)
 add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(tools)
 add_subdirectory(server)
 add_subdirectory(client)
 

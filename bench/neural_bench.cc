@@ -30,7 +30,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "benchmark/benchmark.h"
-#include "client/demo_track.h"
+#include "common/demo_track.h"
 #include "core/avatar/avatar.h"
 #include "core/generator/neural/low_rank_expression.h"
 #include "core/generator/neural/neural_generator.h"
@@ -198,7 +198,7 @@ void BM_LowRankExpressionError(benchmark::State& state) {
   ThreadPool pool(2);
   static AvatarRigCache rigs;
   const auto rig = *rigs.Get(std::make_shared<const HeadModel>(ProceduralHead()), 256, 256);
-  const std::vector<FlameParams> demo = client::MakeDemoTrack(6, 25).frames;
+  const std::vector<FlameParams> demo = MakeDemoTrack(6, 25).frames;
   for (auto _ : state) {
     auto generated = std::make_shared<const GeneratedIdentity>(*exact->GenerateIdentity({}, &pool));
     const int n = static_cast<int>(state.range(2));

@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "client/avatar_client.h"
-#include "client/flame_frame_message.h"
 #include "client/send_times.h"
+#include "common/flame_frame.h"
 
 namespace gaia::client {
 namespace {

@@ -14,9 +14,9 @@
 #include <cstdint>
 
 #include "absl/status/statusor.h"
-#include "client/flame_track.h"
 #include "client/replay_stats.h"
 #include "client/stream_receiver.h"
+#include "client/track_file.h"
 #include "gaia/v1/avatar.grpc.pb.h"
 
 namespace gaia::client {

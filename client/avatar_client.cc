@@ -5,7 +5,7 @@
 #include <cstdlib>
 
 #include "absl/strings/str_format.h"
-#include "client/channel_credentials.h"
+#include "common/channel_credentials.h"
 
 namespace gaia::client {
 namespace {

@@ -5,8 +5,8 @@
 #include "absl/strings/str_format.h"
 #include "client/commands.h"
 #include "client/console.h"
-#include "client/demo_track.h"
 #include "client/track_npz.h"
+#include "common/demo_track.h"
 #include "core/util/status_macros.h"
 
 namespace gaia::client {

@@ -14,11 +14,11 @@
 #include "client/avatar_client.h"
 #include "client/commands.h"
 #include "client/console.h"
-#include "client/flame_track.h"
 #include "client/identity_choice.h"
 #include "client/output_format.h"
 #include "client/replay_output.h"
 #include "client/replay_stats.h"
+#include "client/track_file.h"
 #include "core/util/status_macros.h"
 
 namespace gaia::client {

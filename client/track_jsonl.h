@@ -14,7 +14,7 @@
 #include <string_view>
 
 #include "absl/status/statusor.h"
-#include "client/flame_track.h"
+#include "client/track_file.h"
 
 namespace gaia::client {
 

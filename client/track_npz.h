@@ -15,7 +15,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "client/flame_track.h"
+#include "client/track_file.h"
 #include "core/io/npz.h"
 
 namespace gaia::client {

@@ -1,14 +1,30 @@
-# gaia_core: everything numeric; no transport code.
-file(GLOB_RECURSE GAIA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(gaia_core STATIC ${GAIA_CORE_SOURCES})
-target_include_directories(gaia_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gaia_core
-  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
-         nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE PkgConfig::LIBZIP PkgConfig::OIIO ZLIB::ZLIB gaia_warnings gaia_arch)
-target_compile_options(gaia_core PUBLIC ${GAIA_ARCH_FLAGS})
+# gaia_core: everything numeric, no transport code — one static library per folder, each linking
+# only the folders below it (docs/architecture.md), so that a program links what it uses;
+# gaia_core is all of them.
+function(gaia_core_library folder)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
+  add_library(gaia_${folder} STATIC ${sources})
+  target_include_directories(gaia_${folder} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(gaia_${folder} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE} gaia_warnings gaia_arch)
+  target_compile_options(gaia_${folder} PUBLIC ${GAIA_ARCH_FLAGS})
+endfunction()
+
+gaia_core_library(util DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
+                            Threads::Threads)
+gaia_core_library(render DEPS gaia_util)
+gaia_core_library(io DEPS gaia_render nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB)
+gaia_core_library(encode DEPS gaia_render PRIVATE PkgConfig::OIIO ZLIB::ZLIB)
+gaia_core_library(head DEPS gaia_io)
+gaia_core_library(uv DEPS gaia_head)
+gaia_core_library(attributes DEPS gaia_uv)
+gaia_core_library(generator DEPS gaia_attributes)
+gaia_core_library(avatar DEPS gaia_generator)
 # oneDNN (libdnnl-dev) runs the neural generator's convolutions; Debian ships no CMake config.
 find_path(DNNL_INCLUDE_DIR dnnl.hpp REQUIRED)
 find_library(DNNL_LIBRARY dnnl REQUIRED)
-target_include_directories(gaia_core SYSTEM PRIVATE ${DNNL_INCLUDE_DIR})
-target_link_libraries(gaia_core PRIVATE ${DNNL_LIBRARY})
+target_include_directories(gaia_generator SYSTEM PRIVATE ${DNNL_INCLUDE_DIR})
+target_link_libraries(gaia_generator PRIVATE ${DNNL_LIBRARY})
+
+add_library(gaia_core INTERFACE)
+target_link_libraries(gaia_core INTERFACE gaia_avatar gaia_encode)

@@ -12,7 +12,7 @@ add_library(gaia_fuzz_parsers STATIC
   ${PROJECT_SOURCE_DIR}/core/io/splat.cc ${PROJECT_SOURCE_DIR}/core/head/flame_params_json.cc
   ${PROJECT_SOURCE_DIR}/core/head/flame_params.cc ${PROJECT_SOURCE_DIR}/core/render/gaussian_cloud.cc
   ${PROJECT_SOURCE_DIR}/core/render/camera.cc
-  ${PROJECT_SOURCE_DIR}/client/flame_track.cc ${PROJECT_SOURCE_DIR}/client/pose_fields.cc
+  ${PROJECT_SOURCE_DIR}/client/track_file.cc ${PROJECT_SOURCE_DIR}/client/pose_fields.cc
   ${PROJECT_SOURCE_DIR}/client/track_npz.cc ${PROJECT_SOURCE_DIR}/client/track_jsonl.cc
   ${PROJECT_SOURCE_DIR}/client/track_csv.cc)
 target_include_directories(gaia_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR})
@@ -54,9 +54,10 @@ gaia_fuzz_parser(render_set tools/render_set.h "ParseRenderSet(text)" ${PROJECT_
 add_executable(fuzz_track_npz track_npz_fuzz.cc)
 gaia_fuzz_link(fuzz_track_npz)
 
-# Request validation: bytes as gaia.v1 requests, through server/proto_convert.
+# Request validation: bytes as gaia.v1 requests, through server/proto_convert and
+# common/flame_frame.
 add_executable(fuzz_request request_fuzz.cc ${PROJECT_SOURCE_DIR}/server/proto_convert.cc
-               ${PROJECT_SOURCE_DIR}/core/generator/generator.cc
+               ${PROJECT_SOURCE_DIR}/common/flame_frame.cc ${PROJECT_SOURCE_DIR}/core/generator/generator.cc
                ${PROJECT_SOURCE_DIR}/core/head/face_anchors.cc)
 target_link_libraries(fuzz_request PRIVATE gaia_proto)
 gaia_fuzz_link(fuzz_request)

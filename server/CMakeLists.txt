@@ -6,7 +6,7 @@ list(REMOVE_ITEM GAIA_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/server_main.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/health_check_main.cc ${CMAKE_CURRENT_SOURCE_DIR}/health_probe.cc)
 add_library(gaia_server_lib STATIC ${GAIA_SERVER_SOURCES})
 target_include_directories(gaia_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gaia_server_lib PUBLIC gaia_core gaia_proto OpenSSL::Crypto prometheus-cpp::pull
+target_link_libraries(gaia_server_lib PUBLIC gaia_core gaia_common gaia_proto OpenSSL::Crypto prometheus-cpp::pull
                       PRIVATE gaia_warnings)
 
 add_executable(gaia-server server_main.cc)
@@ -14,9 +14,9 @@ add_subdirectory(http)
 target_link_libraries(gaia-server PRIVATE gaia_server_lib gaia_viewer_lib gRPC::grpc++_reflection absl::flags absl::flags_parse
                       absl::flags_usage gaia_warnings)
 
-# gaia-healthcheck: a small probe without core/ (Docker HEALTHCHECK, compose, tests).
+# gaia-healthcheck: a small probe without the avatar pipeline (Docker HEALTHCHECK, compose, tests).
 add_library(gaia_health_probe STATIC health_probe.cc)
 target_include_directories(gaia_health_probe PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(gaia_health_probe PUBLIC gRPC::grpc++ PRIVATE gaia_channel_credentials gaia_warnings)
+target_link_libraries(gaia_health_probe PUBLIC gRPC::grpc++ PRIVATE gaia_common gaia_warnings)
 add_executable(gaia-healthcheck health_check_main.cc)
 target_link_libraries(gaia-healthcheck PRIVATE gaia_health_probe gaia_warnings)

@@ -1,6 +1,6 @@
 #include "server/health_probe.h"
 
-#include "client/channel_credentials.h"
+#include "common/channel_credentials.h"
 
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>

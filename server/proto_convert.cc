@@ -3,39 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "common/proto_fields.h"
 
 namespace gaia {
-namespace {
-
-absl::Status Invalid(const std::string& field, const std::string& what) {
-  return absl::InvalidArgumentError(absl::StrCat(field, ": ", what));
-}
-
-template <typename Repeated>
-absl::Status CheckFinite(const Repeated& values, const std::string& field, double limit) {
-  for (int i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(values[i]) || std::abs(values[i]) > limit) {
-      return Invalid(absl::StrFormat("%s[%d]", field, i), absl::StrFormat("must be finite with |value| ≤ %g", limit));
-    }
-  }
-  return absl::OkStatus();
-}
-
-// A fixed-size pose vector: 0 values (zero) or exactly N.
-template <size_t N>
-absl::Status CopyFixed(const google::protobuf::RepeatedField<float>& values, const std::string& field, double limit,
-                       std::array<float, N>& out) {
-  if (values.size() != 0 && values.size() != static_cast<int>(N)) {
-    return Invalid(field, absl::StrFormat("%d values, expected 0 or %d", values.size(), N));
-  }
-  if (auto s = CheckFinite(values, field, limit); !s.ok()) return s;
-  for (int i = 0; i < values.size(); ++i) out[i] = values[i];
-  return absl::OkStatus();
-}
-
-}  // namespace
 
 bool IsLossless(v1::DeliveryPolicy policy) { return policy == v1::LOSSLESS; }
 
@@ -43,18 +14,18 @@ absl::StatusOr<ServerIdentitySpec> SpecFromProto(const v1::IdentitySpec& p, cons
   ServerIdentitySpec s;
   s.generator = p.generator().empty() ? limits.generators.front() : p.generator();  // empty: the served one
   if (std::find(limits.generators.begin(), limits.generators.end(), s.generator) == limits.generators.end()) {
-    return Invalid("spec.generator", "'" + s.generator + "' is not served here (see GetModelInfo.generators)");
+    return InvalidField("spec.generator", "'" + s.generator + "' is not served here (see GetModelInfo.generators)");
   }
   if (p.z_size() != 0 && p.z_size() != limits.z_dim) {
-    return Invalid("spec.z", absl::StrFormat("%d values, expected 0 or z_dim = %d", p.z_size(), limits.z_dim));
+    return InvalidField("spec.z", absl::StrFormat("%d values, expected 0 or z_dim = %d", p.z_size(), limits.z_dim));
   }
-  if (auto st = CheckFinite(p.z(), "spec.z", 1e4); !st.ok()) return st;
+  if (auto st = CheckFinite(p.z(), "spec.z", "", 1e4); !st.ok()) return st;
   if (p.shape_size() > limits.shape_dim) {
-    return Invalid("spec.shape", absl::StrFormat("%d values, the model has at most %d", p.shape_size(), limits.shape_dim));
+    return InvalidField("spec.shape", absl::StrFormat("%d values, the model has at most %d", p.shape_size(), limits.shape_dim));
   }
-  if (auto st = CheckFinite(p.shape(), "spec.shape", kMaxCoefficient); !st.ok()) return st;
+  if (auto st = CheckFinite(p.shape(), "spec.shape", "", kMaxCoefficient); !st.ok()) return st;
   if (!std::isfinite(p.truncation()) || p.truncation() < 0 || p.truncation() > 1) {
-    return Invalid("spec.truncation", absl::StrFormat("%g, must be in [0, 1] (0 = default 0.7)", p.truncation()));
+    return InvalidField("spec.truncation", absl::StrFormat("%g, must be in [0, 1] (0 = default 0.7)", p.truncation()));
   }
   s.spec.seed = p.z_size() ? 0 : p.seed();
   s.spec.z.assign(p.z().begin(), p.z().end());
@@ -72,47 +43,28 @@ void SpecToProto(const ServerIdentitySpec& s, v1::IdentitySpec* p) {
   p->set_truncation(s.spec.truncation);
 }
 
-absl::StatusOr<FlameParams> ParamsFromFrame(const v1::FlameFrame& f, int expr_dim, const std::string& field) {
-  FlameParams p;
-  if (f.expr_size() > expr_dim) {
-    return Invalid(field + ".expr", absl::StrFormat("%d values, the stream declared expr_dim = %d", f.expr_size(), expr_dim));
-  }
-  if (auto s = CheckFinite(f.expr(), field + ".expr", kMaxCoefficient); !s.ok()) return s;
-  p.expr.assign(f.expr().begin(), f.expr().end());
-  if (auto s = CopyFixed(f.eyelids(), field + ".eyelids", kMaxCoefficient, p.eyelids); !s.ok()) return s;
-  if (auto s = CopyFixed(f.rotation(), field + ".rotation", kMaxPoseComponent, p.rotation); !s.ok()) return s;
-  if (auto s = CopyFixed(f.neck_pose(), field + ".neck_pose", kMaxPoseComponent, p.neck_pose); !s.ok()) return s;
-  if (auto s = CopyFixed(f.jaw_pose(), field + ".jaw_pose", kMaxPoseComponent, p.jaw_pose); !s.ok()) return s;
-  if (auto s = CopyFixed(f.eyes_pose(), field + ".eyes_pose", kMaxPoseComponent, p.eyes_pose); !s.ok()) return s;
-  if (auto s = CopyFixed(f.translation(), field + ".translation", kMaxTranslationComponent, p.translation); !s.ok()) {
-    return s;
-  }
-  if (!std::isfinite(f.time_code())) return Invalid(field + ".time_code", "not finite");
-  return p;
-}
-
 absl::StatusOr<OutputSpec> OutputFromProto(const v1::OutputConfig& p, const ServerLimits& limits,
                                            const std::string& field) {
   OutputSpec o;
-  if (!v1::OutputFormat_IsValid(p.format())) return Invalid(field + ".format", absl::StrFormat("unknown value %d", p.format()));
+  if (!v1::OutputFormat_IsValid(p.format())) return InvalidField(field + ".format", absl::StrFormat("unknown value %d", p.format()));
   o.format = p.format() == v1::OUTPUT_FORMAT_UNSPECIFIED ? v1::JPEG : p.format();
   o.width = p.width() == 0 ? 512 : p.width();
   o.height = p.height() == 0 ? o.width : p.height();
   for (const auto& [name, v] : {std::pair{".width", o.width}, {".height", o.height}}) {
     if (v < 16 || v > limits.max_resolution) {
-      return Invalid(field + name, absl::StrFormat("%d, must be in [16, %d] (--max-resolution)", v, limits.max_resolution));
+      return InvalidField(field + name, absl::StrFormat("%d, must be in [16, %d] (--max-resolution)", v, limits.max_resolution));
     }
   }
   o.jpeg_quality = p.jpeg_quality() == 0 ? 90 : p.jpeg_quality();
   if (o.jpeg_quality < 1 || o.jpeg_quality > 100) {
-    return Invalid(field + ".jpeg_quality", absl::StrFormat("%d, must be in [1, 100]", p.jpeg_quality()));
+    return InvalidField(field + ".jpeg_quality", absl::StrFormat("%d, must be in [1, 100]", p.jpeg_quality()));
   }
   if (p.background_size() != 0 && p.background_size() != 3) {
-    return Invalid(field + ".background", absl::StrFormat("%d values, expected 0 or 3", p.background_size()));
+    return InvalidField(field + ".background", absl::StrFormat("%d values, expected 0 or 3", p.background_size()));
   }
   for (int c = 0; c < p.background_size(); ++c) {
     if (!(p.background(c) >= 0 && p.background(c) <= 1)) {
-      return Invalid(absl::StrFormat("%s.background[%d]", field, c), "must be in [0, 1]");
+      return InvalidField(absl::StrFormat("%s.background[%d]", field, c), "must be in [0, 1]");
     }
     o.background[c] = p.background(c);
   }
@@ -133,7 +85,7 @@ absl::StatusOr<Camera> CameraFromProto(const v1::Camera& p, int width, int heigh
   if (p.has_pinhole()) {
     const v1::Camera::Pinhole& h = p.pinhole();
     if (h.world_to_camera_size() != 16) {
-      return Invalid(field + ".pinhole.world_to_camera", absl::StrFormat("%d values, expected 16", h.world_to_camera_size()));
+      return InvalidField(field + ".pinhole.world_to_camera", absl::StrFormat("%d values, expected 16", h.world_to_camera_size()));
     }
     Camera c;
     c.width = width;
@@ -143,16 +95,16 @@ absl::StatusOr<Camera> CameraFromProto(const v1::Camera& p, int width, int heigh
     c.cx = h.cx();
     c.cy = h.cy();
     for (int i = 0; i < 16; ++i) c.camera_from_world(i / 4, i % 4) = h.world_to_camera(i);
-    if (auto s = ValidateCamera(c); !s.ok()) return Invalid(field + ".pinhole", std::string(s.message()));
+    if (auto s = ValidateCamera(c); !s.ok()) return InvalidField(field + ".pinhole", std::string(s.message()));
     return c;
   }
   const v1::Camera::Orbit& o = p.orbit();
   for (const auto& [name, v] : {std::pair{".orbit.yaw", o.yaw()}, {".orbit.pitch", o.pitch()}}) {
-    if (!std::isfinite(v) || std::abs(v) > 2 * kPi) return Invalid(field + name, "must be finite with |value| ≤ 2π");
+    if (!std::isfinite(v) || std::abs(v) > 2 * kPi) return InvalidField(field + name, "must be finite with |value| ≤ 2π");
   }
   const double radius = o.radius() == 0 ? 1.0 : o.radius();
   if (!std::isfinite(radius) || radius < 0.05 || radius > 100) {
-    return Invalid(field + ".orbit.radius", absl::StrFormat("%g, must be in [0.05, 100] (0 = 1)", o.radius()));
+    return InvalidField(field + ".orbit.radius", absl::StrFormat("%g, must be in [0.05, 100] (0 = 1)", o.radius()));
   }
   return OrbitCamera(FramingOrbit(anchors, o.yaw(), o.pitch(), radius), width, height);
 }

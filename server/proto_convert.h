@@ -2,13 +2,15 @@
 //
 // The edge of the server: gaia.v1 messages → core types, validating every field once.
 // Errors are INVALID_ARGUMENT naming the field (as the client spelled it, e.g.
-// "frame.jaw_pose: 2 values, expected 0 or 3") and the limit.
+// "output.width: 8, must be in [16, 2048] (--max-resolution)") and the limit (proto_fields.h).
+// FlameFrame → FlameParams is ParamsFromFrame, shared with the clients (common/flame_frame.h).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "common/flame_frame.h"
 #include "core/head/face_anchors.h"
 #include "core/head/flame_params.h"
 #include "core/render/camera.h"
@@ -33,9 +35,6 @@ struct OutputSpec {
 
 absl::StatusOr<ServerIdentitySpec> SpecFromProto(const v1::IdentitySpec& proto, const ServerLimits& limits);
 void SpecToProto(const ServerIdentitySpec& spec, v1::IdentitySpec* proto);
-
-// `expr_dim`: the stream's declared expression length (≤ the model's).
-absl::StatusOr<FlameParams> ParamsFromFrame(const v1::FlameFrame& frame, int expr_dim, const std::string& field);
 
 absl::StatusOr<OutputSpec> OutputFromProto(const v1::OutputConfig& proto, const ServerLimits& limits,
                                            const std::string& field);

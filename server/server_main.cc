@@ -26,7 +26,7 @@
 #include "server/avatar_service.h"
 #include "server/http/viewer_server.h"
 #include "server/token_auth.h"
-#include "tools/dashed_flags.h"
+#include "common/dashed_flags.h"
 
 ABSL_FLAG(std::string, host, "0.0.0.0", "address to listen on");
 ABSL_FLAG(int, port, 50051, "port to listen on (0 = any free port)");

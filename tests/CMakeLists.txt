@@ -2,7 +2,7 @@
 file(GLOB_RECURSE GAIA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(gaia_tests ${GAIA_TEST_SOURCES})
 target_include_directories(gaia_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(gaia_tests PRIVATE gaia_core gaia_tool_lib GTest::gtest GTest::gtest_main
+target_link_libraries(gaia_tests PRIVATE gaia_core gaia_common gaia_tool_lib GTest::gtest GTest::gtest_main
                       GTest::gmock gaia_warnings)
 target_compile_definitions(gaia_tests PRIVATE
   GAIA_PYTHON="/usr/bin/python3"

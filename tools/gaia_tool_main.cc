@@ -25,7 +25,7 @@
 #include "core/io/obj.h"
 #include "core/util/status_macros.h"
 #include "tools/avatar_command.h"
-#include "tools/dashed_flags.h"
+#include "common/dashed_flags.h"
 #include "tools/head_preview.h"
 #include "tools/render_ply_command.h"
 #include "tools/render_set_command.h"

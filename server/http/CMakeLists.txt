@@ -29,5 +29,5 @@ add_custom_command(
 file(GLOB GAIA_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(gaia_viewer_lib STATIC ${GAIA_VIEWER_SOURCES} ${GAIA_VIEWER_PROTO_GENERATED} ${GAIA_WEB_ASSETS_CC})
 target_include_directories(gaia_viewer_lib PUBLIC ${PROJECT_SOURCE_DIR} ${GAIA_VIEWER_PROTO_OUT})
-target_link_libraries(gaia_viewer_lib PUBLIC gaia_server_lib gaia_client_lib Boost::headers Threads::Threads
+target_link_libraries(gaia_viewer_lib PUBLIC gaia_server_lib gaia_common Boost::headers Threads::Threads
                       PRIVATE gaia_warnings)

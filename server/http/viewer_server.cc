@@ -3,8 +3,8 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "absl/strings/str_format.h"
-#include "client/demo_track.h"
-#include "client/flame_frame_message.h"
+#include "common/demo_track.h"
+#include "common/flame_frame.h"
 #include "core/head/procedural_head.h"
 #include "server/http/http_session.h"
 
@@ -27,11 +27,11 @@ viewer::ViewerModel ModelOf(const AvatarRuntime& runtime) {
 }
 
 std::string DemoTrackJson() {
-  const client::FlameTrack track = client::MakeDemoTrack(kDemoSeconds, kDemoFps);
+  const FlameTrack track = MakeDemoTrack(kDemoSeconds, kDemoFps);
   viewer::DemoTrack demo;
   demo.set_fps(kDemoFps);
   for (int i = 0; i < track.num_frames(); ++i) {
-    *demo.add_frames() = client::ToFlameFrame(track.frames[i], i, i / kDemoFps, track.has_eyelids);
+    *demo.add_frames() = ToFlameFrame(track.frames[i], i, i / kDemoFps, track.has_eyelids);
   }
   google::protobuf::util::JsonPrintOptions options;
   options.preserve_proto_field_names = true;

@@ -43,7 +43,7 @@ absl::StatusOr<std::optional<LowRankExpressionOptions>> ParseExpressionApprox(st
 
 // N ψ55 samples [N, expr_dim + 5] row-major from SplitMix64(seed): row 0 is ψ = 0; then
 // expr_k ~ N(0, 0.5²), jaw (x ~ U[0, 0.3] rad, y, z ~ N(0, 0.02²)), eyelids ~ U[0, 1] each —
-// covering the demo track (client/demo_track.h: ψ ≤ 1, jaw ≤ 0.25 rad, eyelids in [0, 1]).
+// covering the demo track (common/demo_track.h: ψ ≤ 1, jaw ≤ 0.25 rad, eyelids in [0, 1]).
 std::vector<float> SampleExpressionInputs(int expr_dim, int samples, uint64_t seed);
 
 // The exact branch at the samples: psi [N, D], mean = δA(ψ_0 = 0) [P], residuals [N, P]

@@ -1,6 +1,6 @@
 // make-demo-track's generated track: its shape and what it animates (talking jaw with mouth
 // open, blinks, smile and brow phases, gaze, a head turn).
-#include "client/demo_track.h"
+#include "common/demo_track.h"
 
 #include <algorithm>
 #include <cmath>

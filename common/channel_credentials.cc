@@ -1,4 +1,4 @@
-#include "client/channel_credentials.h"
+#include "common/channel_credentials.h"
 
 #include <cstdlib>
 #include <string>

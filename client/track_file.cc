@@ -1,4 +1,4 @@
-#include "client/flame_track.h"
+#include "client/track_file.h"
 
 #include <algorithm>
 #include <cctype>

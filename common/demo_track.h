@@ -7,16 +7,16 @@
 // zero. The expression components are those of core/head/procedural_head.h.
 //
 //   FlameTrack track = MakeDemoTrack(/*seconds=*/6, /*fps=*/25);   // 150 frames
-//   RETURN_IF_ERROR(WriteNpzTrack("demo.npz", track));
+//   RETURN_IF_ERROR(client::WriteNpzTrack("demo.npz", track));
 #pragma once
 
-#include "client/flame_track.h"
+#include "common/flame_track.h"
 
-namespace gaia::client {
+namespace gaia {
 
 inline constexpr int kDemoExprDim = 100;
 
 // round(seconds · fps) frames (at least one); seconds > 0, fps > 0.
 FlameTrack MakeDemoTrack(double seconds, double fps);
 
-}  // namespace gaia::client
+}  // namespace gaia

@@ -1,9 +1,8 @@
-// File: flame_track.h
+// File: track_file.h
 //
-// FlameTrack: a sequence of FLAME frames to replay (docs/client.md, "Track formats"), read from
+// Reading a FlameTrack (common/flame_track.h) to replay (docs/client.md, "Track formats"): from
 // a VHAP/GaussianAvatars `.npz`, a `.jsonl` (one JSON object per frame) or a `.csv` (one row per
-// frame), chosen by the file's extension. Every frame's `expr` has the same length (shorter ones
-// are zero-padded when read); the identity shape β, when the track has one, is kept once.
+// frame), chosen by the file's extension; shorter `expr` rows are zero-padded when read.
 //
 //   ASSIGN_OR_RETURN(FlameTrack track, ReadFlameTrack("tracked_flame_params.npz"));
 //   RETURN_IF_ERROR(PadTrackExpr(track, model_info.expr_dim()));
@@ -12,23 +11,12 @@
 
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "core/head/flame_params.h"
+#include "common/flame_track.h"
 
 namespace gaia::client {
-
-struct FlameTrack {
-  std::vector<FlameParams> frames;  // `shape` empty in each; `expr` of one length
-  std::vector<float> shape;         // β of the tracked identity, empty if the track has none
-  std::vector<double> time_codes;   // seconds, one per frame, or empty (then frame / fps)
-  bool has_eyelids = false;         // whether the track drives the eyelids
-
-  int num_frames() const { return static_cast<int>(frames.size()); }
-  int expr_dim() const { return frames.empty() ? 0 : static_cast<int>(frames[0].expr.size()); }
-};
 
 // Reads `path` by its extension (.npz, .jsonl, .csv; any case). INVALID_ARGUMENT for another
 // extension, an empty track or malformed content (messages start with the path); NOT_FOUND if

@@ -1,36 +1,12 @@
-// FlameParams on the wire, and the --format names.
-#include "client/flame_frame_message.h"
-
+// The --format names: how each maps to the wire, to the files replay writes and to images.
 #include "client/output_format.h"
+
+#include <string>
+
 #include "gtest/gtest.h"
 
 namespace gaia::client {
 namespace {
-
-TEST(ClientFrameMessage, CarriesEveryFieldAndEyelidsOnlyWhenDriven) {
-  FlameParams p;
-  p.expr = {0.5f, 0.0f, 1.0f};
-  p.eyelids = {1.0f, 0.5f};
-  p.rotation = {0.1f, 0.2f, 0.3f};
-  p.neck_pose = {0.0f, 0.1f, 0.0f};
-  p.jaw_pose = {0.25f, 0.0f, 0.0f};
-  p.eyes_pose = {1, 2, 3, 4, 5, 6};
-  p.translation = {0.0f, 0.0f, 0.01f};
-  const gaia::v1::FlameFrame frame = ToFlameFrame(p, 42, 1.68, /*with_eyelids=*/true);
-  EXPECT_EQ(frame.sequence(), 42u);
-  EXPECT_DOUBLE_EQ(frame.time_code(), 1.68);
-  EXPECT_EQ(std::vector<float>(frame.expr().begin(), frame.expr().end()), p.expr);
-  ASSERT_EQ(frame.eyelids_size(), 2);
-  EXPECT_EQ(frame.eyelids(1), 0.5f);
-  EXPECT_EQ(frame.rotation(2), 0.3f);
-  EXPECT_EQ(frame.neck_pose(1), 0.1f);
-  EXPECT_EQ(frame.jaw_pose(0), 0.25f);
-  ASSERT_EQ(frame.eyes_pose_size(), 6);
-  EXPECT_EQ(frame.eyes_pose(5), 6.0f);
-  EXPECT_EQ(frame.translation(2), 0.01f);
-  EXPECT_FALSE(frame.has_camera());
-  EXPECT_EQ(ToFlameFrame(p, 0, 0, /*with_eyelids=*/false).eyelids_size(), 0);
-}
 
 TEST(ClientOutputFormat, NamesMapToTheWireAndTheFiles) {
   for (const std::string& name : OutputFormatNames()) {

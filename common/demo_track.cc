@@ -1,4 +1,4 @@
-#include "client/demo_track.h"
+#include "common/demo_track.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "core/head/procedural_head.h"
 
-namespace gaia::client {
+namespace gaia {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -79,4 +79,4 @@ FlameTrack MakeDemoTrack(double seconds, double fps) {
   return track;
 }
 
-}  // namespace gaia::client
+}  // namespace gaia

@@ -1,6 +1,6 @@
 // FlameTrack: reading by extension, padding expr to the model's dimension (and rejecting longer
 // ones), and the time codes of a looped replay.
-#include "client/flame_track.h"
+#include "client/track_file.h"
 
 #include <filesystem>
 #include <fstream>
