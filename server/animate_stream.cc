@@ -1,15 +1,14 @@
 #include "server/animate_stream.h"
 
+#include <utility>
+
 #include "absl/strings/str_format.h"
+#include "server/grpc_status.h"
 
 namespace gaia {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-grpc::Status ToGrpc(const absl::Status& s) {
-  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), std::string(s.message()));
-}
 
 }  // namespace
 
@@ -25,30 +24,30 @@ void AnimateReactor::OnDone() {
 StreamCore::StreamCore(AvatarRuntime& runtime, std::function<void()> on_done)
     : runtime_(runtime), on_done_(std::move(on_done)) {}
 
-void StreamCore::Start(AnimateReactor* reactor) {
+void StreamCore::Start(StreamTransport* transport) {
   std::lock_guard<std::mutex> lock(mu_);
-  reactor_ = reactor;
+  transport_ = transport;
   read_in_flight_ = true;
-  reactor_->StartRead(&reactor_->request);
+  transport_->ReadNext();
 }
 
 void StreamCore::ReadDone(bool ok) {
   std::lock_guard<std::mutex> lock(mu_);
   read_in_flight_ = false;
-  if (finished_ || input_ended_) return;
+  if (state_ == StreamState::kFinished || input_ended_) return;
   if (!ok) {  // the client half-closed without an end marker
     input_ended_ = true;
     MaybeFinish();
     return;
   }
-  const v1::AnimateRequest& request = reactor_->request;
+  const v1::AnimateRequest& request = transport_->request;
   switch (request.message_case()) {
     case v1::AnimateRequest::kConfig:
-      if (configured_) return Fail(grpc::Status(grpc::FAILED_PRECONDITION, "config: sent twice"));
+      if (state_ != StreamState::kAwaitingConfig) return Fail(grpc::Status(grpc::FAILED_PRECONDITION, "config: sent twice"));
       AcceptConfig(request.config());
       break;
     case v1::AnimateRequest::kFrame:
-      if (!configured_) {
+      if (state_ == StreamState::kAwaitingConfig) {
         return Fail(grpc::Status(grpc::FAILED_PRECONDITION, "frame: the first message must be a StreamConfig"));
       }
       AcceptFrame(request.frame());
@@ -79,7 +78,7 @@ void StreamCore::AcceptConfig(const v1::StreamConfig& config) {
   }
   auto camera = CameraFromProto(config.camera(), output->width, output->height, runtime_.anchors(), "config.camera");
   if (!camera.ok()) return Fail(ToGrpc(camera.status()));
-  configured_ = true;
+  state_ = StreamState::kSettingUp;
   lossless_ = IsLossless(config.policy());
   expr_dim_ = config.expr_dim() == 0 ? limits.expr_dim : config.expr_dim();
   identity_id_ = config.identity_id();
@@ -92,166 +91,152 @@ void StreamCore::AcceptConfig(const v1::StreamConfig& config) {
   accepted_.set_policy(lossless_ ? v1::LOSSLESS : v1::LATEST);
   accepted_.set_expr_dim(expr_dim_);
   scheduled_ = true;
-  runtime_.executor().Post([self = shared_from_this()] { return self->Setup(); });
+  Schedule(setup_job_);
 }
 
 void StreamCore::AcceptFrame(const v1::FlameFrame& frame) {
-  auto params = ParamsFromFrame(frame, expr_dim_, "frame");
-  if (!params.ok()) return Fail(ToGrpc(params.status()));
-  Pending p;
-  p.params = *std::move(params);
+  // LATEST keeps one pending frame: a newer one takes its place (and its camera, unless it has one).
+  const bool replace = !lossless_ && !pending_.empty();
+  Pending& p = replace ? pending_.Back() : pending_.Push();
+  if (auto s = ParamsFromFrame(frame, expr_dim_, "frame", p.params); !s.ok()) return Fail(ToGrpc(s));
   if (frame.has_camera()) {
     auto camera = CameraFromProto(frame.camera(), session_.output.width, session_.output.height, runtime_.anchors(),
                                   "frame.camera");
     if (!camera.ok()) return Fail(ToGrpc(camera.status()));
     p.camera = *camera;
+  } else if (!replace) {
+    p.camera.reset();
   }
   p.sequence = frame.sequence();
   p.time_code = frame.time_code();
   p.received = Clock::now();
   stats_.set_frames_received(stats_.frames_received() + 1);
   runtime_.metrics().frames_in.Increment();
-  if (!lossless_ && !pending_.empty()) {
-    if (pending_.back().camera && !p.camera) p.camera = pending_.back().camera;  // keep the camera update
-    pending_.back() = std::move(p);
+  if (replace) {
     stats_.set_frames_dropped_stale(stats_.frames_dropped_stale() + 1);
     runtime_.metrics().frames_dropped_stale.Increment();
-  } else {
-    pending_.push_back(std::move(p));
   }
   ScheduleIfReady();
 }
 
 void StreamCore::ContinueReading() {
-  if (input_ended_ || read_in_flight_ || finished_ || reactor_ == nullptr) return;
-  read_paused_ = lossless_ && pending_.size() >= kLosslessQueue;
-  if (read_paused_) return;
+  if (input_ended_ || read_in_flight_ || state_ == StreamState::kFinished || transport_ == nullptr) return;
+  if (lossless_ && pending_.size() >= kLosslessQueue) return;  // paused: flow control holds the client
   read_in_flight_ = true;
-  reactor_->StartRead(&reactor_->request);
+  transport_->ReadNext();
 }
 
 bool StreamCore::ReadyForWork() const {
-  return ready_ && !finished_ && !pending_.empty() && (!lossless_ || frames_queued_out_ < kLosslessOutputs);
+  return state_ == StreamState::kStreaming && !pending_.empty() && (!lossless_ || frames_queued_out_ < kLosslessOutputs);
+}
+
+void StreamCore::Schedule(Executor::Job& job) {
+  runtime_.executor().Post(std::shared_ptr<Executor::Job>(shared_from_this(), &job));
 }
 
 void StreamCore::ScheduleIfReady() {
   if (scheduled_ || !ReadyForWork()) return;
   scheduled_ = true;
-  runtime_.executor().Post([self = shared_from_this()] { return self->Turn(); });
+  Schedule(frame_job_);
 }
 
-bool StreamCore::Setup() {
+Executor::Next StreamCore::Setup() {
   auto identity = runtime_.IdentityFor(identity_id_);
-  std::vector<v1::AnimateResponse> responses;
+  std::string static_payload;
   if (identity.ok()) {
     session_.avatar = runtime_.NewAvatar(*identity, session_.output.gaussians());
-    *responses.emplace_back().mutable_config() = accepted_;
-    if (session_.output.gaussians()) {
-      ChunkStatic(StaticGaussianPayload(session_), runtime_.options().max_message_bytes, responses);
-    }
+    if (session_.output.gaussians()) static_payload = StaticGaussianPayload(session_);
   }
   std::lock_guard<std::mutex> lock(mu_);
   scheduled_ = false;
   if (!identity.ok()) {
     Fail(ToGrpc(identity.status()));
-    return false;
+    return Executor::Next::kDone;
   }
-  ready_ = true;
-  Push(std::move(responses), false);
+  if (state_ == StreamState::kFinished) return Executor::Next::kDone;
+  state_ = StreamState::kStreaming;
+  *outbound_.Push({}).mutable_config() = accepted_;
+  if (session_.output.gaussians()) {
+    outbound_.PushStatic(static_payload, runtime_.options().max_message_bytes - kChunkHeadroom);
+  }
+  TryWrite();
   ScheduleIfReady();
   MaybeFinish();
-  return false;
+  return Executor::Next::kDone;
 }
 
-bool StreamCore::Turn() {
-  Pending p;
+Executor::Next StreamCore::Turn() {
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (!ReadyForWork()) {
       scheduled_ = false;
       MaybeFinish();
-      return false;
+      return Executor::Next::kDone;
     }
-    p = std::move(pending_.front());
-    pending_.pop_front();
+    std::swap(current_, pending_.Front());
+    pending_.PopFront();
     ContinueReading();
   }
-  if (p.camera) session_.camera = *p.camera;
-  v1::Frame frame;
-  frame.set_sequence(p.sequence);
-  frame.set_time_code(p.time_code);
-  frame.mutable_timings()->set_queue_ms(std::chrono::duration<double, std::milli>(Clock::now() - p.received).count());
-  const absl::Status produced = ProduceFrame(runtime_.executor(), session_, p.params, p.sequence, &frame);
-  std::vector<v1::AnimateResponse> responses;
+  if (current_.camera) session_.camera = *current_.camera;
+  v1::Frame& frame = session_.frame;
+  frame.set_sequence(current_.sequence);
+  frame.set_time_code(current_.time_code);
+  frame.mutable_timings()->set_queue_ms(std::chrono::duration<double, std::milli>(Clock::now() - current_.received).count());
+  const absl::Status produced = ProduceFrame(runtime_.executor(), session_, current_.params, frame);
   if (produced.ok()) {
     ServerMetrics& metrics = runtime_.metrics();
     metrics.frames_rendered.Increment();
     metrics.ObserveStages(frame.timings());
-    metrics.frame_latency.Observe(std::chrono::duration<double>(Clock::now() - p.received).count());
+    metrics.frame_latency.Observe(std::chrono::duration<double>(Clock::now() - current_.received).count());
     metrics.BytesOut(frame.format(), frame.payload().size());
-    ChunkFrame(frame, runtime_.options().max_message_bytes, responses);
   }
   std::lock_guard<std::mutex> lock(mu_);
   if (!produced.ok()) {
     scheduled_ = false;
     Fail(ToGrpc(produced));
-    return false;
+    return Executor::Next::kDone;
   }
-  Push(std::move(responses), true);
+  if (state_ != StreamState::kFinished) {
+    DropStaleFrames();
+    outbound_.PushFrame(frame, ++next_frame_id_, runtime_.options().max_message_bytes - kChunkHeadroom);
+    ++frames_queued_out_;
+    TryWrite();
+  }
   const bool more = ReadyForWork();
   if (!more) scheduled_ = false;
   MaybeFinish();
-  return more;
+  return more ? Executor::Next::kRunAgain : Executor::Next::kDone;
 }
 
-void StreamCore::Push(std::vector<v1::AnimateResponse> responses, bool is_frame) {
-  if (finished_) return;
-  if (is_frame && !lossless_) {
-    // LATEST: a produced frame still waiting to be written is stale now.
-    std::deque<Outbound> kept;
-    for (Outbound& o : outbound_) {
-      if (o.frame_id != 0) {
-        if (o.frame_start) {
-          stats_.set_frames_dropped_stale(stats_.frames_dropped_stale() + 1);
-          runtime_.metrics().frames_dropped_stale.Increment();
-          --frames_queued_out_;
-        }
-        continue;
-      }
-      kept.push_back(std::move(o));
-    }
-    outbound_.swap(kept);
-  }
-  const uint64_t id = is_frame ? ++next_frame_id_ : 0;
-  for (size_t i = 0; i < responses.size(); ++i) outbound_.push_back({std::move(responses[i]), is_frame && i == 0, id});
-  if (is_frame) ++frames_queued_out_;
-  TryWrite();
+void StreamCore::DropStaleFrames() {
+  if (lossless_) return;
+  // LATEST: a produced frame still waiting to be written is stale now.
+  const int dropped = outbound_.DropFrames();
+  stats_.set_frames_dropped_stale(stats_.frames_dropped_stale() + dropped);
+  runtime_.metrics().frames_dropped_stale.Increment(dropped);
+  frames_queued_out_ -= dropped;
 }
 
 void StreamCore::TryWrite() {
-  if (write_in_flight_ || outbound_.empty() || reactor_ == nullptr) return;
-  Outbound o = std::move(outbound_.front());
-  outbound_.pop_front();
-  if (o.frame_start) {
+  if (write_in_flight_ || outbound_.empty() || transport_ == nullptr) return;
+  const OutboundQueue::Tag tag = outbound_.PopInto(transport_->response);
+  if (tag.frame_start) {
     --frames_queued_out_;
     stats_.set_frames_sent(stats_.frames_sent() + 1);
   }
-  // Later chunks of a frame that started writing are no longer replaceable.
-  for (Outbound& rest : outbound_) {
-    if (rest.frame_id == o.frame_id) rest.frame_id = 0;
-  }
-  reactor_->response = std::move(o.response);
+  // Later chunks of a frame that started writing are no longer droppable.
+  if (tag.frame_id != 0) outbound_.MarkStarted(tag.frame_id);
   write_in_flight_ = true;
   last_write_ = Clock::now();
-  reactor_->StartWrite(&reactor_->response);
+  transport_->Write();
 }
 
 void StreamCore::WriteDone(bool ok) {
   std::lock_guard<std::mutex> lock(mu_);
   write_in_flight_ = false;
-  if (reactor_ == nullptr) return;
+  if (transport_ == nullptr) return;
   if (final_status_) {  // finishing: the last write is done
-    reactor_->Finish(*final_status_);
+    transport_->End(*final_status_);
     final_status_.reset();
     return;
   }
@@ -262,26 +247,25 @@ void StreamCore::WriteDone(bool ok) {
 }
 
 void StreamCore::Fail(const grpc::Status& status) {
-  if (finished_) return;
-  finished_ = true;
-  pending_.clear();
-  outbound_.clear();
-  if (reactor_ == nullptr) return;
+  if (state_ == StreamState::kFinished) return;
+  state_ = StreamState::kFinished;
+  pending_.Clear();
+  outbound_.Clear();
+  if (transport_ == nullptr) return;
   if (write_in_flight_) {
     final_status_ = status;  // Finish once the write completes
   } else {
-    reactor_->Finish(status);
+    transport_->End(status);
   }
 }
 
 void StreamCore::MaybeFinish() {
-  if (finished_ || !input_ended_ || scheduled_ || !pending_.empty()) return;
-  if (!stats_queued_) {
-    stats_queued_ = true;
-    v1::AnimateResponse stats;
-    *stats.mutable_stats() = stats_;
-    stats.mutable_stats()->set_frames_sent(stats_.frames_sent() + frames_queued_out_);
-    outbound_.push_back({std::move(stats), false, 0});
+  if (state_ == StreamState::kFinished || !input_ended_ || scheduled_ || !pending_.empty()) return;
+  if (state_ != StreamState::kClosing) {
+    state_ = StreamState::kClosing;
+    v1::StreamStats& stats = *outbound_.Push({}).mutable_stats();
+    stats = stats_;
+    stats.set_frames_sent(stats_.frames_sent() + frames_queued_out_);
     TryWrite();
     return;
   }
@@ -296,30 +280,28 @@ void StreamCore::Cancelled() {
 void StreamCore::Done() {
   {
     std::lock_guard<std::mutex> lock(mu_);
-    reactor_ = nullptr;
-    finished_ = true;
-    pending_.clear();
+    transport_ = nullptr;
+    state_ = StreamState::kFinished;
+    pending_.Clear();
   }
   on_done_();
 }
 
 void StreamCore::KeepaliveIfIdle(std::chrono::steady_clock::duration idle) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (finished_ || !ready_ || write_in_flight_ || !outbound_.empty() || Clock::now() - last_write_ < idle) return;
-  v1::AnimateResponse keepalive;
-  keepalive.mutable_keepalive();
-  outbound_.push_back({std::move(keepalive), false, 0});
+  const bool serving = state_ == StreamState::kStreaming || state_ == StreamState::kClosing;
+  if (!serving || write_in_flight_ || !outbound_.empty() || Clock::now() - last_write_ < idle) return;
+  outbound_.Push({}).mutable_keepalive();
   TryWrite();
 }
 
 void StreamCore::Drain(const std::string& reason) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (finished_ || input_ended_) return;
-  v1::AnimateResponse status;
-  status.mutable_status()->set_level(v1::InBandStatus::WARNING);
-  status.mutable_status()->set_code(grpc::UNAVAILABLE);
-  status.mutable_status()->set_message(reason);
-  outbound_.push_back({std::move(status), false, 0});
+  if (state_ == StreamState::kFinished || input_ended_) return;
+  v1::InBandStatus& status = *outbound_.Push({}).mutable_status();
+  status.set_level(v1::InBandStatus::WARNING);
+  status.set_code(grpc::UNAVAILABLE);
+  status.set_message(reason);
   input_ended_ = true;
   TryWrite();
   MaybeFinish();

@@ -2,14 +2,11 @@
 
 #include "absl/strings/str_format.h"
 #include "server/frame_producer.h"
+#include "server/grpc_status.h"
 #include "server/token_auth.h"
 
 namespace gaia {
 namespace {
-
-grpc::Status ToGrpc(const absl::Status& s) {
-  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), std::string(s.message()));
-}
 
 grpc::ServerUnaryReactor* Finished(grpc::CallbackServerContext* ctx, const grpc::Status& status) {
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
@@ -83,7 +80,6 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::CreateIdentity(grpc::CallbackServer
     auto identity = runtime_.IdentityFor(id);
     if (identity.ok()) runtime_.FillIdentity(id, spec, response);
     reactor->Finish(identity.ok() ? grpc::Status::OK : ToGrpc(identity.status()));
-    return false;
   });
   return reactor;
 }
@@ -146,10 +142,7 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::Render(grpc::CallbackServerContext*
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   runtime_.executor().Post([this, reactor, response, request, output = *output, params = *params, camera = *camera] {
     auto identity = runtime_.IdentityFor(request->identity_id());
-    if (!identity.ok()) {
-      reactor->Finish(ToGrpc(identity.status()));
-      return false;
-    }
+    if (!identity.ok()) return reactor->Finish(ToGrpc(identity.status()));
     StreamSession session;
     session.identity_id = request->identity_id();
     session.avatar = runtime_.NewAvatar(*identity, output.gaussians());
@@ -159,7 +152,7 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::Render(grpc::CallbackServerContext*
     v1::Frame* frame = response->mutable_frame();
     frame->set_sequence(request->frame().sequence());
     frame->set_time_code(request->frame().time_code());
-    const absl::Status s = ProduceFrame(runtime_.executor(), session, params, request->frame().sequence(), frame);
+    const absl::Status s = ProduceFrame(runtime_.executor(), session, params, *frame);
     if (s.ok() && output.gaussians()) response->mutable_gaussian_static()->set_payload(StaticGaussianPayload(session));
     const size_t size = response->ByteSizeLong();
     if (s.ok() && size > static_cast<size_t>(runtime_.options().max_message_bytes)) {
@@ -167,10 +160,9 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::Render(grpc::CallbackServerContext*
                                    absl::StrFormat("output: a %d-byte response exceeds max_message_bytes = %d; use "
                                                    "Animate (chunked) for large Gaussian outputs",
                                                    size, runtime_.options().max_message_bytes)));
-      return false;
+      return;
     }
     reactor->Finish(s.ok() ? grpc::Status::OK : ToGrpc(s));
-    return false;
   });
   return reactor;
 }

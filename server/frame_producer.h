@@ -1,14 +1,15 @@
 // File: frame_producer.h
 //
 // StreamSession and ProduceFrame: one frame of one identity on the executor thread — animate
-// (LBS, expression branch, lift, skin), then render and encode a JPEG/PNG, or pack the dynamic
-// Gaussian buffer — with per-stage timings. Responses larger than the message limit are split
-// into chunks here (ChunkFrame, ChunkStatic).
+// (LBS, expression branch, compose, lift, skin), then render and encode a JPEG/PNG, or pack the
+// dynamic Gaussian buffer — with per-stage timings, into a Frame message the session reuses
+// (its payload keeps its buffer), so a steady stream's frames allocate nothing of their own.
+// Messages are split into chunks by OutboundQueue (outbound_queue.h).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "absl/status/status.h"
 #include "core/avatar/avatar.h"
@@ -29,19 +30,19 @@ struct StreamSession {
   Camera camera;
   ImageEncoding encoding;
   RenderOutput render;
+  v1::Frame frame;  // the frame being produced
 };
 
-// Fills frame's payload (whole), format, size and timings (queue_ms is the caller's).
-absl::Status ProduceFrame(Executor& executor, StreamSession& session, const FlameParams& params, uint64_t sequence,
-                          v1::Frame* frame);
+// Fills `frame`'s payload (whole), format, size and stage timings but queue_ms (the caller's,
+// with the sequence and time code).
+absl::Status ProduceFrame(Executor& executor, StreamSession& session, const FlameParams& params, v1::Frame& frame);
 
 // The identity-constant Gaussian part of a session (GAUSSIANS_* outputs).
 std::string StaticGaussianPayload(StreamSession& session);
 
 GaussianDType DTypeOf(v1::OutputFormat format);
 
-// Splits a frame (whole payload) into responses of at most `max_message_bytes`.
-void ChunkFrame(const v1::Frame& frame, size_t max_message_bytes, std::vector<v1::AnimateResponse>& out);
-void ChunkStatic(const std::string& payload, size_t max_message_bytes, std::vector<v1::AnimateResponse>& out);
+// Room left in a message for the fields of a chunk beside its payload.
+inline constexpr size_t kChunkHeadroom = 1024;
 
 }  // namespace gaia

@@ -66,6 +66,16 @@ ServerMetrics::ServerMetrics(const IdentityCache& cache)
       rejected_(BuildCounter().Name("gaia_streams_rejected_total").Help("Animate streams refused").Register(*registry_)),
       stages_(BuildHistogram().Name("gaia_frame_stage_seconds").Help("Time per frame stage").Register(*registry_)),
       bytes_out_(BuildCounter().Name("gaia_out_bytes_total").Help("Payload bytes sent").Register(*registry_)),
+      lbs_(stages_.Add({{"stage", "lbs"}}, LatencyBuckets())),
+      expression_(stages_.Add({{"stage", "expression"}}, LatencyBuckets())),
+      lift_(stages_.Add({{"stage", "lift"}}, LatencyBuckets())),
+      skin_(stages_.Add({{"stage", "skin"}}, LatencyBuckets())),
+      render_(stages_.Add({{"stage", "render"}}, LatencyBuckets())),
+      encode_(stages_.Add({{"stage", "encode"}}, LatencyBuckets())),
+      queue_(stages_.Add({{"stage", "queue"}}, LatencyBuckets())),
+      jpeg_bytes_(bytes_out_.Add({{"output", "jpeg"}})),
+      png_bytes_(bytes_out_.Add({{"output", "png"}})),
+      gaussian_bytes_(bytes_out_.Add({{"output", "gaussians"}})),
       cache_collector_(std::make_shared<CacheCollector>(cache)) {
   BuildGauge()
       .Name("gaia_build_info")
@@ -86,15 +96,18 @@ int ServerMetrics::Serve(const std::string& address) {
 void ServerMetrics::StreamRejected(const std::string& reason) { rejected_.Add({{"reason", reason}}).Increment(); }
 
 void ServerMetrics::ObserveStages(const v1::StageTimings& t) {
-  for (const auto& [stage, ms] : {std::pair<const char*, double>{"expression", t.expression_ms()}, {"skin", t.skin_ms()},
-                                  {"render", t.render_ms()}, {"encode", t.encode_ms()}, {"queue", t.queue_ms()}}) {
-    stages_.Add({{"stage", stage}}, LatencyBuckets()).Observe(ms / 1000.0);
-  }
+  lbs_.Observe(t.lbs_ms() / 1000.0);
+  expression_.Observe(t.expression_ms() / 1000.0);
+  lift_.Observe(t.lift_ms() / 1000.0);
+  skin_.Observe(t.skin_ms() / 1000.0);
+  render_.Observe(t.render_ms() / 1000.0);
+  encode_.Observe(t.encode_ms() / 1000.0);
+  queue_.Observe(t.queue_ms() / 1000.0);
 }
 
 void ServerMetrics::BytesOut(v1::OutputFormat format, size_t bytes) {
-  const char* output = format == v1::PNG ? "png" : (format == v1::JPEG ? "jpeg" : "gaussians");
-  bytes_out_.Add({{"output", output}}).Increment(static_cast<double>(bytes));
+  prometheus::Counter& counter = format == v1::PNG ? png_bytes_ : (format == v1::JPEG ? jpeg_bytes_ : gaussian_bytes_);
+  counter.Increment(static_cast<double>(bytes));
 }
 
 }  // namespace gaia

@@ -7,7 +7,7 @@
 //   gaia_streams_total / gaia_streams_rejected_total{reason}     counters
 //   gaia_frames_in_total / gaia_frames_rendered_total            counters
 //   gaia_frames_dropped_total{reason="stale"}                    counter
-//   gaia_frame_stage_seconds{stage=expression|skin|render|encode|queue}  histogram
+//   gaia_frame_stage_seconds{stage=lbs|expression|lift|skin|render|encode|queue}  histogram
 //   gaia_frame_latency_seconds                receipt of a frame → its response queued, histogram
 //   gaia_identity_generate_seconds            histogram
 //   gaia_identity_cache_{hits,misses,evictions}_total, gaia_identity_cache_{bytes,entries}
@@ -47,6 +47,7 @@ class ServerMetrics {
   prometheus::Histogram& identity_generate;
 
   void StreamRejected(const std::string& reason);
+  // Per frame; the series are resolved once, so these take no lookup and allocate nothing.
   void ObserveStages(const v1::StageTimings& timings);
   void BytesOut(v1::OutputFormat format, size_t bytes);
 
@@ -54,6 +55,8 @@ class ServerMetrics {
   prometheus::Family<prometheus::Counter>& rejected_;
   prometheus::Family<prometheus::Histogram>& stages_;
   prometheus::Family<prometheus::Counter>& bytes_out_;
+  prometheus::Histogram &lbs_, &expression_, &lift_, &skin_, &render_, &encode_, &queue_;  // of stages_
+  prometheus::Counter &jpeg_bytes_, &png_bytes_, &gaussian_bytes_;                       // of bytes_out_
   std::shared_ptr<prometheus::Collectable> cache_collector_;
   std::unique_ptr<prometheus::Exposer> exposer_;
 };

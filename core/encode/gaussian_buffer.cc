@@ -91,10 +91,10 @@ std::string EncodeGaussianStatic(const GaussianCloud& cloud, const std::vector<i
   return out;
 }
 
-std::string EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<int>& dynamic_index,
-                                  uint64_t sequence, GaussianDType dtype) {
+void EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<int>& dynamic_index, uint64_t sequence,
+                           GaussianDType dtype, std::string& out) {
   const int k3 = cloud.sh_coefficients() * 3;
-  std::string out(kDynamicMagic, 8);
+  out.assign(kDynamicMagic, 8);
   Put(out, kVersion);
   Put(out, static_cast<uint32_t>(dtype));
   Put(out, static_cast<uint32_t>(cloud.size()));
@@ -105,7 +105,6 @@ std::string EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<
   for (int g : dynamic_index) PutValues(out, cloud.scales.data() + 3 * g, 3, dtype);
   for (int g : dynamic_index) PutValues(out, cloud.opacities.data() + g, 1, dtype);
   for (int g : dynamic_index) PutValues(out, cloud.sh.data() + static_cast<size_t>(k3) * g, k3, dtype);
-  return out;
 }
 
 absl::StatusOr<GaussianStaticPart> DecodeGaussianStatic(std::string_view bytes) {
@@ -167,13 +166,6 @@ absl::StatusOr<uint64_t> ApplyGaussianDynamic(std::string_view bytes, const std:
   if (!ok) return Bad("dynamic", "truncated arrays");
   if (!r.AtEnd()) return Bad("dynamic", "trailing bytes");
   return sequence;
-}
-
-std::vector<std::string_view> ChunkPayload(std::string_view payload, size_t max_bytes) {
-  std::vector<std::string_view> chunks;
-  for (size_t pos = 0; pos < payload.size(); pos += max_bytes) chunks.push_back(payload.substr(pos, max_bytes));
-  if (chunks.empty()) chunks.push_back(payload);
-  return chunks;
 }
 
 }  // namespace gaia

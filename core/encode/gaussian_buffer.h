@@ -30,8 +30,15 @@ enum class GaussianDType : uint32_t { kF32 = 1, kF16 = 2 };
 
 std::string EncodeGaussianStatic(const GaussianCloud& cloud, const std::vector<int>& dynamic_index,
                                  GaussianDType dtype);
-std::string EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<int>& dynamic_index,
-                                  uint64_t sequence, GaussianDType dtype);
+// Into `out`, replacing its content and reusing its buffer (a stream's frames allocate nothing).
+void EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<int>& dynamic_index, uint64_t sequence,
+                           GaussianDType dtype, std::string& out);
+inline std::string EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<int>& dynamic_index,
+                                         uint64_t sequence, GaussianDType dtype) {
+  std::string out;
+  EncodeGaussianDynamic(cloud, dynamic_index, sequence, dtype, out);
+  return out;
+}
 
 // A decoded static part: the cloud's constant attributes (positions and rotations zero) and the
 // dynamic index. INVALID_ARGUMENT naming the field for malformed bytes.
@@ -45,8 +52,5 @@ absl::StatusOr<GaussianStaticPart> DecodeGaussianStatic(std::string_view bytes);
 // sequence number.
 absl::StatusOr<uint64_t> ApplyGaussianDynamic(std::string_view bytes, const std::vector<int>& dynamic_index,
                                               GaussianCloud& cloud);
-
-// Split `payload` into pieces of at most `max_bytes` (at least one piece, possibly empty).
-std::vector<std::string_view> ChunkPayload(std::string_view payload, size_t max_bytes);
 
 }  // namespace gaia

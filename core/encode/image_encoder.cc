@@ -18,12 +18,12 @@ void AppendBigEndian32(std::string& out, uint32_t v) {
 }
 
 // JPEG: an APP1 XMP segment after SOI and, if present, JFIF's APP0.
-std::string WithJpegXmp(const std::vector<unsigned char>& file, const std::string& xmp) {
+void WithJpegXmp(const std::vector<unsigned char>& file, const std::string& xmp, std::string& out) {
   static constexpr char kXmpNamespace[] = "http://ns.adobe.com/xap/1.0/";
   size_t insert = 2;  // after SOI
   if (file.size() > 6 && file[2] == 0xFF && file[3] == 0xE0) insert = 4 + ((file[4] << 8) | file[5]);
   const size_t length = 2 + sizeof(kXmpNamespace) + xmp.size();
-  std::string out(reinterpret_cast<const char*>(file.data()), insert);
+  out.assign(reinterpret_cast<const char*>(file.data()), insert);
   out.push_back(static_cast<char>(0xFF));
   out.push_back(static_cast<char>(0xE1));
   out.push_back(static_cast<char>((length >> 8) & 0xFF));
@@ -31,23 +31,26 @@ std::string WithJpegXmp(const std::vector<unsigned char>& file, const std::strin
   out.append(kXmpNamespace, sizeof(kXmpNamespace));  // with its terminating NUL
   out.append(xmp);
   out.append(reinterpret_cast<const char*>(file.data()) + insert, file.size() - insert);
-  return out;
 }
 
-// PNG: an iTXt chunk "XML:com.adobe.xmp" (uncompressed) after IHDR.
-std::string WithPngXmp(const std::vector<unsigned char>& file, const std::string& xmp) {
-  const size_t insert = 8 + 4 + 4 + 13 + 4;  // signature + IHDR chunk
+// The iTXt chunk type and data "XML:com.adobe.xmp" (uncompressed) holding `xmp`.
+std::string PngXmpChunk(const std::string& xmp) {
   std::string chunk = "iTXt";
   chunk.append("XML:com.adobe.xmp");
   chunk.append(std::string("\0\0\0\0\0", 5));  // keyword NUL, compression flag, method, language NUL, keyword NUL
   chunk.append(xmp);
-  std::string out(reinterpret_cast<const char*>(file.data()), insert);
+  return chunk;
+}
+
+// PNG: the iTXt chunk after IHDR.
+void WithPngXmp(const std::vector<unsigned char>& file, const std::string& chunk, std::string& out) {
+  const size_t insert = 8 + 4 + 4 + 13 + 4;  // signature + IHDR chunk
+  out.assign(reinterpret_cast<const char*>(file.data()), insert);
   AppendBigEndian32(out, static_cast<uint32_t>(chunk.size() - 4));
   out.append(chunk);
   AppendBigEndian32(out, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(chunk.data()),
                                                      static_cast<uInt>(chunk.size()))));
   out.append(reinterpret_cast<const char*>(file.data()) + insert, file.size() - insert);
-  return out;
 }
 
 }  // namespace
@@ -90,8 +93,18 @@ absl::Status ImageEncoder::Encode(const float* rgb, int width, int height, const
       !writer->write_image(OIIO::TypeDesc::UINT8, pixels_.data()) || !writer->close()) {
     return absl::InternalError("image encoder: " + writer->geterror());
   }
-  const std::string xmp = ProvenanceXmp(encoding);
-  out = jpeg ? WithJpegXmp(file_, xmp) : WithPngXmp(file_, xmp);
+  if (encoding.digital_source_type != provenance_.digital_source_type ||
+      encoding.identity_id != provenance_.identity_id || encoding.model_fingerprint != provenance_.model_fingerprint ||
+      xmp_.empty()) {
+    provenance_ = encoding;
+    xmp_ = ProvenanceXmp(encoding);
+    png_chunk_ = PngXmpChunk(xmp_);
+  }
+  if (jpeg) {
+    WithJpegXmp(file_, xmp_, out);
+  } else {
+    WithPngXmp(file_, png_chunk_, out);
+  }
   return absl::OkStatus();
 }
 

@@ -38,12 +38,14 @@ std::string ProvenanceXmp(const ImageEncoding& encoding);
 
 class ImageEncoder {
  public:
-  // `rgb` holds width·height·3 floats; `out` receives the file bytes.
+  // `rgb` holds width·height·3 floats; `out` receives the file bytes (its buffer reused).
   absl::Status Encode(const float* rgb, int width, int height, const ImageEncoding& encoding, std::string& out);
 
  private:
   std::vector<unsigned char> pixels_;
   std::vector<unsigned char> file_;
+  ImageEncoding provenance_;  // what xmp_ was made for
+  std::string xmp_, png_chunk_;
 };
 
 }  // namespace gaia

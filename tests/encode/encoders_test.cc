@@ -1,6 +1,7 @@
 // Encoders: JPEG/PNG in memory carry the XMP provenance packet and still decode (OpenImageIO
 // reads them back with the right size and colours); Gaussian buffers round-trip exactly in f32
-// and within half precision in f16, reject malformed bytes naming the problem, and chunk.
+// and within half precision in f16, and reject malformed bytes naming the problem (chunking:
+// tests/server/outbound_queue_test.cc).
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -132,17 +133,6 @@ TEST(GaussianBuffer, MalformedBytesAreRejectedNamingTheProblem) {
   ASSERT_TRUE(part.ok());
   const std::string dyn = EncodeGaussianDynamic(RandomCloud(11), {1}, 0, GaussianDType::kF32);
   EXPECT_FALSE(ApplyGaussianDynamic(dyn, part->dynamic_index, part->cloud).ok()) << "N mismatch";
-}
-
-TEST(GaussianBuffer, ChunksCoverThePayloadInOrder) {
-  const std::string payload(10001, 'a');
-  const auto chunks = ChunkPayload(payload, 4000);
-  ASSERT_EQ(chunks.size(), 3u);
-  EXPECT_EQ(chunks[2].size(), 2001u);
-  std::string joined;
-  for (auto c : chunks) joined += c;
-  EXPECT_EQ(joined, payload);
-  EXPECT_EQ(ChunkPayload("", 10).size(), 1u);
 }
 
 }  // namespace

@@ -1,31 +1,9 @@
-// A steady-state frame allocates nothing: global operator new is replaced (for this test binary)
-// by a counting version, and a second identical frame must not call it.
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+// A steady-state frame allocates nothing: operator new is counted (tests/allocation_counter.h),
+// and a second identical frame must not call it.
 #include "core/render/renderer.h"
-#include "core/render/test_scenes.h"
 #include "gtest/gtest.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-// The nothrow form too (libgrpc calls it): otherwise its memory would come from the runtime's
-// allocator (ASan's, in a sanitizer build) and be freed here with free().
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+#include "tests/allocation_counter.h"
+#include "core/render/test_scenes.h"
 
 namespace gaia {
 namespace {
@@ -40,12 +18,12 @@ TEST(RendererAllocations, SteadyStateFramesAllocateNothing) {
   // Both frame-buffer sets (the renderer alternates two) get sized.
   renderer.Render(cloud, camera, options, out);
   renderer.Render(cloud, camera, options, out);
-  const long before = g_allocations.load();
+  const long before = AllocationCount();
   for (int i = 0; i < 4; ++i) renderer.Render(cloud, camera, options, out);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(AllocationCount() - before, 0);
   // The counter is live: a first frame at a new size does allocate.
   renderer.Render(cloud, HeadShellCamera(320, 256), options, out);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(AllocationCount() - before, 0);
   EXPECT_GT(renderer.last_stats().instances, 0);
 }
 
