@@ -7,7 +7,7 @@
 #include <tuple>
 
 #include "core/render/renderer.h"
-#include "core/render/test_scenes.h"
+#include "tests/render/test_scenes.h"
 
 namespace gaia {
 namespace {

@@ -1,7 +1,9 @@
-# One GoogleTest binary for all unit, golden and loader tests; ctest sees each test case.
+# One GoogleTest binary for all unit, golden and loader tests; ctest sees each test case. The
+# folders mirror the sources' (core/, common/, server/, client/, tools/). Beside the tests: the
+# renderer's synthetic scenes (fixtures, also used by bench/) and the counting operator new.
 file(GLOB_RECURSE GAIA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-# The counting operator new of the allocation tests.
-add_executable(gaia_tests ${GAIA_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/allocation_counter.cc)
+add_executable(gaia_tests ${GAIA_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/render/test_scenes.cc
+               ${CMAKE_CURRENT_SOURCE_DIR}/allocation_counter.cc)
 target_include_directories(gaia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(gaia_tests PRIVATE gaia_core gaia_common gaia_tool_lib GTest::gtest GTest::gtest_main
                       GTest::gmock gaia_warnings)

@@ -34,7 +34,7 @@ What it does:
   identity_condition uv_displacement with the channel count and style padding read from the
   shapes, expression fork / agora_masked, composition agora, scale_init 3.5, axis-angle cap π,
   no quaternion permutation).
-Every other key is listed on stderr as dropped. Verified by tests/neural (TwoBranchMatchesTorch,
+Every other key is listed on stderr as dropped. Verified by tests/generator/neural (TwoBranchMatchesTorch,
 ConvertedStateDictMatchesTorch, AgoraMatchesTorch): state_dicts of the clean-room reference under
 a foreign prefix, with fp16 tensors and GGHead-style extra buffers, and under AGORA's key names,
 convert and run to ≤1e-4 of torch. Not verified: real GGHead/EG3D/AGORA checkpoints (none were

@@ -12,7 +12,7 @@ const state = {
   headPitch: 0, headYaw: 0, headRoll: 0, tx: 0, ty: 0, tz: 0,
   camera: { yaw: 0, pitch: 0, radius: 1 },
 };
-const viewer = {               // read by the browser test (tests/viewer/browser/viewer_test.js)
+const viewer = {               // read by the browser test (tests/server/http/browser/viewer_test.js)
   model: null, identityId: '', streaming: false, framesDisplayed: 0, lastSequence: -1, lastSent: 0,
   latencies: [], serverMs: [], errors: [], fps: 0, lastFormat: '',
 };

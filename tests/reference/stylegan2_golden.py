@@ -1,4 +1,4 @@
-"""Writes golden data for tests/neural (run by the gtest under /usr/bin/python3).
+"""Writes golden data for tests/generator/neural (run by the gtest under /usr/bin/python3).
 
   stylegan2_golden.py layers --out DIR    full-channel layer checks: mapping (8 layers, c 25),
                                           conv1 512→512 @16², conv0 512→512 8→16, conv0 128→64

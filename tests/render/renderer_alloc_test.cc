@@ -3,7 +3,7 @@
 #include "core/render/renderer.h"
 #include "gtest/gtest.h"
 #include "tests/allocation_counter.h"
-#include "core/render/test_scenes.h"
+#include "tests/render/test_scenes.h"
 
 namespace gaia {
 namespace {

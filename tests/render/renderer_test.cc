@@ -15,9 +15,9 @@
 #include <string>
 
 #include "core/render/render_reference.h"
-#include "core/render/test_scenes.h"
 #include "core/util/rng.h"
 #include "gtest/gtest.h"
+#include "tests/render/test_scenes.h"
 
 namespace gaia {
 namespace {

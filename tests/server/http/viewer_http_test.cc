@@ -5,9 +5,9 @@
 
 #include "core/io/ply.h"
 #include "gtest/gtest.h"
+#include "tests/server/http/viewer_client.h"
+#include "tests/server/server_process.h"
 #include "tests/test_util.h"
-#include "tests/viewer/viewer_client.h"
-#include "tests/viewer/viewer_process.h"
 
 namespace gaia {
 namespace {
@@ -35,7 +35,7 @@ json Config(const std::string& id, int size) {
 }
 
 TEST(ViewerHttp, ServesTheEmbeddedPageAndItsAssets) {
-  auto server = ViewerProcess::Start(kSmall);
+  auto server = ServerProcess::StartWithViewer(kSmall);
   ASSERT_TRUE(server);
   const HttpReply page = HttpRequest(server->http_port(), http::verb::get, "/");
   EXPECT_EQ(page.status, 200);
@@ -51,7 +51,7 @@ TEST(ViewerHttp, ServesTheEmbeddedPageAndItsAssets) {
 }
 
 TEST(ViewerHttp, RejectsUnknownPathsWrongMethodsAndOversizeBodies) {
-  auto server = ViewerProcess::Start(kSmall);
+  auto server = ServerProcess::StartWithViewer(kSmall);
   ASSERT_TRUE(server);
   const HttpReply missing = HttpRequest(server->http_port(), http::verb::get, "/nope");
   EXPECT_EQ(missing.status, 404);
@@ -63,7 +63,7 @@ TEST(ViewerHttp, RejectsUnknownPathsWrongMethodsAndOversizeBodies) {
 }
 
 TEST(ViewerHttp, OnlyTheServersOwnPageMayOpenTheSocket) {
-  auto server = ViewerProcess::Start(kSmall);
+  auto server = ServerProcess::StartWithViewer(kSmall);
   ASSERT_TRUE(server);
   const HttpHeaders upgrade = {{http::field::upgrade, "websocket"},
                                {http::field::connection, "Upgrade"},
@@ -76,7 +76,7 @@ TEST(ViewerHttp, OnlyTheServersOwnPageMayOpenTheSocket) {
 }
 
 TEST(ViewerHttp, DemoTrackIsTheClientsDemoTrack) {
-  auto server = ViewerProcess::Start(kSmall);
+  auto server = ServerProcess::StartWithViewer(kSmall);
   ASSERT_TRUE(server);
   const HttpReply reply = HttpRequest(server->http_port(), http::verb::get, "/api/demo_track");
   ASSERT_EQ(reply.status, 200);
@@ -88,7 +88,7 @@ TEST(ViewerHttp, DemoTrackIsTheClientsDemoTrack) {
 }
 
 TEST(ViewerHttp, PlyIsTheCurrentAvatarAsAStandardGaussianPly) {
-  auto server = ViewerProcess::Start(kSmall);
+  auto server = ServerProcess::StartWithViewer(kSmall);
   ASSERT_TRUE(server);
   ViewerSocketClient socket(server->http_port());
   const int gaussians = socket.ReadEvent("model")["info"]["gaussians"];
@@ -112,7 +112,7 @@ TEST(ViewerHttp, PlyIsTheCurrentAvatarAsAStandardGaussianPly) {
 }
 
 TEST(ViewerSocket, CreatesContentAddressedIdentitiesAndStreamsJpegFrames) {
-  auto server = ViewerProcess::Start(kSmall);
+  auto server = ServerProcess::StartWithViewer(kSmall);
   ASSERT_TRUE(server);
   ViewerSocketClient socket(server->http_port());
   const json model = socket.ReadEvent("model");
@@ -142,7 +142,7 @@ TEST(ViewerSocket, CreatesContentAddressedIdentitiesAndStreamsJpegFrames) {
 }
 
 TEST(ViewerSocket, BadMessagesAreErrorsNamingTheFieldAndTheStreamGoesOn) {
-  auto server = ViewerProcess::Start(kSmall);
+  auto server = ServerProcess::StartWithViewer(kSmall);
   ASSERT_TRUE(server);
   ViewerSocketClient socket(server->http_port());
   const std::string id = CreateIdentity(socket, 1);
@@ -173,7 +173,7 @@ TEST(ViewerSocket, BadMessagesAreErrorsNamingTheFieldAndTheStreamGoesOn) {
 }
 
 TEST(ViewerSocket, ServiceErrorsReachThePage) {
-  auto server = ViewerProcess::Start(With({"--max-resolution", "256"}));
+  auto server = ServerProcess::StartWithViewer(With({"--max-resolution", "256"}));
   ASSERT_TRUE(server);
   ViewerSocketClient socket(server->http_port());
   socket.Send(Config(std::string(64, 'b'), 64));
@@ -186,7 +186,7 @@ TEST(ViewerSocket, ServiceErrorsReachThePage) {
 }
 
 TEST(ViewerSocket, PagesCountAgainstMaxStreams) {
-  auto server = ViewerProcess::Start(With({"--max-streams", "1"}));
+  auto server = ServerProcess::StartWithViewer(With({"--max-streams", "1"}));
   ASSERT_TRUE(server);
   ViewerSocketClient socket(server->http_port());
   const std::string id = CreateIdentity(socket, 2);

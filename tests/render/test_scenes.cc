@@ -1,4 +1,4 @@
-#include "core/render/test_scenes.h"
+#include "tests/render/test_scenes.h"
 
 #include <algorithm>
 #include <cmath>

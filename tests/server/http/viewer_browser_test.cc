@@ -1,5 +1,5 @@
 // The viewer page in a real browser: headless Debian chromium driven by Playwright
-// (tests/viewer/browser/viewer_test.js, playwright-core pinned by its package-lock.json and
+// (tests/server/http/browser/viewer_test.js, playwright-core pinned by its package-lock.json and
 // installed with `npm ci` under GAIA_TEST_TMPDIR) against the real gaia-server. A missing
 // chromium, npm or node fails the test.
 //
@@ -14,15 +14,15 @@
 #include <string>
 
 #include "gtest/gtest.h"
+#include "tests/server/server_process.h"
 #include "tests/test_util.h"
-#include "tests/viewer/viewer_process.h"
 
 namespace gaia {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kScriptDir = fs::path(GAIA_SOURCE_DIR) / "tests/viewer/browser";
+const fs::path kScriptDir = fs::path(GAIA_SOURCE_DIR) / "tests/server/http/browser";
 
 std::string FileText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -49,9 +49,9 @@ TEST(ViewerBrowser, SliderChangesTheImageAndTheFpsReadoutIsLive) {
   ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "needs Debian's chromium (deploy/install-deps.sh)";
   const fs::path node_dir = fs::path(GAIA_TEST_TMPDIR) / "viewer_node";
   const CommandResult npm = InstallPlaywright(node_dir);
-  ASSERT_EQ(npm.exit_code, 0) << "npm ci of tests/viewer/browser failed:\n" << npm.output;
+  ASSERT_EQ(npm.exit_code, 0) << "npm ci of tests/server/http/browser failed:\n" << npm.output;
 
-  auto server = ViewerProcess::Start();
+  auto server = ServerProcess::StartWithViewer();
   ASSERT_TRUE(server);
   const fs::path scratch = ScratchDir();
   const char* wanted = std::getenv("GAIA_VIEWER_SCREENSHOT");

@@ -1,5 +1,5 @@
 // The viewer page in a real browser (headless Debian chromium via playwright-core), run by
-// tests/viewer/viewer_browser_test.cc:
+// tests/server/http/viewer_browser_test.cc:
 //
 //   node viewer_test.js --url http://127.0.0.1:P/ --screenshot OUT.png --profile DIR [--samples N]
 //                       [--resolution R] [--continuous 1|0]
