@@ -4,7 +4,7 @@
 #include <set>
 
 #include "absl/strings/str_format.h"
-#include "core/io/flame_params_json.h"
+#include "core/head/flame_params_json.h"
 #include "core/util/math.h"
 #include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"

@@ -3,7 +3,7 @@
 // The render list of `gaia-tool render-set` (render_set_command.h): a JSON array of
 //   {"name": "s100_smile", "seed": 100, "params": {"expr": [0, 1.1]}, "yaw": 0.26, "pitch": 0}
 // name: [A-Za-z0-9_.+-], 1–100 characters, not "." or "..", unique; seed: integer in
-// [0, 2^64) (default 0); params: a FLAME parameter object (core/io/flame_params_json.h; default
+// [0, 2^64) (default 0); params: a FLAME parameter object (core/head/flame_params_json.h; default
 // neutral); yaw, pitch: orbit angles in radians, finite with |value| ≤ 2π (default 0). Other keys
 // are refused. Errors are INVALID_ARGUMENT naming the entry and the key:
 // "render set[3].yaw: 9, must be finite with |value| ≤ 2π".

@@ -8,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "core/head/landmark_embedding.h"
 #include "core/head/lbs.h"
+#include "core/io/camera_json.h"
 #include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"

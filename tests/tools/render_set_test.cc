@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "core/io/camera_json.h"
 #include "core/render/camera.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
