@@ -35,12 +35,17 @@ asan() {
   local reports=$PWD/build/debug/reports
   rm -rf "$reports" && mkdir -p "$reports"
   # The load test's duration is the release run's business; 20 s exercises the same paths here.
-  # DeployConfig.DockerfileRuntimeStage… checks the runtime image against the NEEDED libraries of
-  # the binaries beside it: release ones only (sanitizer builds also need libasan8, c-ares, re2).
+  # Not run under ASan (all run in ./gaia test): DockerfileRuntimeStage… checks the runtime image
+  # against the NEEDED libraries of release binaries (sanitizer builds also need libasan8, c-ares,
+  # re2); the `eval` label and the face nets' tfjs golden test, whose time is Node's, not gaia's;
+  # the end-to-end neural runs (random StyleGAN2 weights at T = 256 through gaia-tool and
+  # gaia-server: minutes of -O1 oneDNN-fed loops whose code NeuralGolden.* covers layer by layer
+  # under ASan) and the brute-force UV-binding reference (a quadratic search, no gaia buffers).
+  local exclude='^(DeployConfig\.DockerfileRuntimeStage.*|EvalJudge|FaceGolden\..*|NeuralTool\.(RendersAndExports|IdentityIsBitIdentical|RendersAgora).*|NeuralServer\.Serves.*|LowRankExpression\.ToolAndServerFlag|UvBindings\.MatchesBruteForce.*)$'
   GAIA_LOAD_SECONDS=20 \
   ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:abort_on_error=0" \
   UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1" \
-    ctest --preset debug --exclude-regex "${GAIA_ASAN_EXCLUDE:-^DeployConfig\.DockerfileRuntimeStage}"
+    ctest --preset debug --exclude-regex "${GAIA_ASAN_EXCLUDE:-$exclude}"
   check_reports "$reports"
 }
 
