@@ -17,9 +17,9 @@ namespace gaia {
 namespace {
 
 constexpr int kUv = 64;
-// PSNR of a quality-90 (the default) JPEG frame against the exact pixels; measured 41–42 dB on
-// these frames (docs/PERFORMANCE.md has none: this is a fidelity bound, not a speed one).
-constexpr double kMinJpegPsnrDb = 38.0;
+// PSNR of a quality-90 (the default) JPEG frame against the exact pixels: measured 40.4 dB on
+// this frame (quality 75: 37.9 dB, 100: 45.4 dB), so a lower quality than asked for fails.
+constexpr double kMinJpegPsnrDb = 39.0;
 // A frame must show the head, not only the background, for its comparison to mean something.
 constexpr double kMinCovered = 0.15;
 
