@@ -1,7 +1,9 @@
 // Encoders: JPEG/PNG in memory carry the XMP provenance packet and still decode (OpenImageIO
 // reads them back with the right size and colours); Gaussian buffers round-trip exactly in f32
-// and within half precision in f16, and reject malformed bytes naming the problem (chunking:
-// tests/server/outbound_queue_test.cc).
+// and within half precision in f16 (every field, and as the documented layout reads), and reject
+// malformed bytes naming the problem (chunking: tests/server/outbound_queue_test.cc).
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -98,20 +100,89 @@ TEST(GaussianBuffer, Float32RoundTripIsExact) {
   EXPECT_EQ(part->cloud.opacities, moved.opacities);
 }
 
-TEST(GaussianBuffer, Float16StaysWithinHalfPrecision) {
-  const GaussianCloud cloud = RandomCloud(300);
-  const std::vector<int> dynamic = {1, 2};
-  const std::string s16 = EncodeGaussianStatic(cloud, dynamic, GaussianDType::kF16);
-  const std::string d16 = EncodeGaussianDynamic(cloud, dynamic, 7, GaussianDType::kF16);
-  EXPECT_LT(d16.size(), EncodeGaussianDynamic(cloud, dynamic, 7, GaussianDType::kF32).size() * 0.51);
-  auto part = DecodeGaussianStatic(s16);
-  ASSERT_TRUE(part.ok());
-  ASSERT_TRUE(ApplyGaussianDynamic(d16, part->dynamic_index, part->cloud).ok());
-  for (size_t i = 0; i < cloud.positions.size(); ++i) {
-    ASSERT_NEAR(part->cloud.positions[i], cloud.positions[i], 1e-3 * std::abs(cloud.positions[i]) + 1e-7);
+// IEEE binary16 bits → float, written from the format (1 sign, 5 exponent bits with bias 15,
+// 10 fraction bits; exponent 0 is subnormal), independent of the encoder's Eigen::half.
+float HalfBitsToFloat(uint16_t h) {
+  const int exponent = (h >> 10) & 0x1F, fraction = h & 0x3FF;
+  const float magnitude = exponent == 0 ? std::ldexp(static_cast<float>(fraction), -24)
+                                        : std::ldexp(1.0f + static_cast<float>(fraction) / 1024.0f, exponent - 15);
+  return (h & 0x8000) ? -magnitude : magnitude;
+}
+
+// `n` half values at byte `offset` of `bytes`, read as docs/gaussian-buffers.md lays them out.
+std::vector<float> HalvesAt(const std::string& bytes, size_t offset, size_t n) {
+  std::vector<float> v(n);
+  for (size_t i = 0; i < n; ++i) {
+    uint16_t h;
+    std::memcpy(&h, bytes.data() + offset + 2 * i, 2);
+    v[i] = HalfBitsToFloat(h);
   }
-  for (size_t i = 0; i < cloud.scales.size(); ++i) {
-    ASSERT_NEAR(part->cloud.scales[i], cloud.scales[i], 1e-3 * cloud.scales[i]);
+  return v;
+}
+
+// |f16 − f32| ≤ 2⁻¹¹·|f32| (round to nearest with 11 significant bits), or ≤ 2⁻²⁵ below half's
+// normal range (half the subnormal spacing 2⁻²⁴).
+void ExpectWithinHalfPrecision(const float* got, const float* want, size_t n, const std::string& what) {
+  for (size_t i = 0; i < n; ++i) {
+    const double bound = std::max(std::ldexp(std::abs(static_cast<double>(want[i])), -11), std::ldexp(1.0, -25));
+    ASSERT_LE(std::abs(static_cast<double>(got[i]) - want[i]), bound) << what << "[" << i << "]: " << got[i]
+                                                                       << " for " << want[i];
+  }
+}
+
+TEST(GaussianBuffer, Float16IsWithinHalfPrecisionInEveryField) {
+  const GaussianCloud first = RandomCloud(300);
+  const std::vector<int> dynamic = {1, 2, 150, 299};
+  // The frame: every Gaussian moved and turned, the dynamic ones with new scale, opacity and SH;
+  // some values in half's subnormal range.
+  GaussianCloud frame = first;
+  for (float& p : frame.positions) p = 0.7f * p + 0.05f;
+  for (int i = 0; i < frame.size(); ++i) {
+    frame.SetRotation(i, Eigen::Vector4f(frame.rotations[4 * i + 1], -frame.rotations[4 * i],
+                                         frame.rotations[4 * i + 3], 0.3f));
+  }
+  for (int g : dynamic) {
+    for (int k = 0; k < 3; ++k) frame.scales[3 * g + k] *= 1.5f;
+    frame.opacities[g] = 0.25f + 0.001f * static_cast<float>(g);
+    for (int k = 0; k < 12; ++k) frame.sh[12 * g + k] = -0.5f * frame.sh[12 * g + k];
+  }
+  frame.positions[5] = 3e-6f;
+  frame.sh[12 * 150 + 4] = -1e-5f;
+  const std::string s16 = EncodeGaussianStatic(first, dynamic, GaussianDType::kF16);
+  const std::string d16 = EncodeGaussianDynamic(frame, dynamic, 7, GaussianDType::kF16);
+  EXPECT_LT(d16.size(), EncodeGaussianDynamic(frame, dynamic, 7, GaussianDType::kF32).size() * 0.51);
+  auto part = DecodeGaussianStatic(s16);
+  ASSERT_TRUE(part.ok()) << part.status();
+  ExpectWithinHalfPrecision(part->cloud.scales.data(), first.scales.data(), first.scales.size(), "static scales");
+  ExpectWithinHalfPrecision(part->cloud.opacities.data(), first.opacities.data(), first.opacities.size(),
+                            "static opacities");
+  ExpectWithinHalfPrecision(part->cloud.sh.data(), first.sh.data(), first.sh.size(), "static sh");
+  ASSERT_TRUE(ApplyGaussianDynamic(d16, part->dynamic_index, part->cloud).ok());
+  const GaussianCloud& got = part->cloud;
+  ExpectWithinHalfPrecision(got.positions.data(), frame.positions.data(), frame.positions.size(), "positions");
+  ExpectWithinHalfPrecision(got.rotations.data(), frame.rotations.data(), frame.rotations.size(), "rotations (w,x,y,z)");
+  ExpectWithinHalfPrecision(got.scales.data(), frame.scales.data(), frame.scales.size(), "scales");
+  ExpectWithinHalfPrecision(got.opacities.data(), frame.opacities.data(), frame.opacities.size(), "opacities");
+  ExpectWithinHalfPrecision(got.sh.data(), frame.sh.data(), frame.sh.size(), "sh");
+
+  // The decoder agrees with the documented layout, read here from the bytes: dynamic header
+  // 8 + 4·4 + 8 bytes, then positions[N][3], rotations[N][4], scales[D][3], opacities[D], sh[D][K][3].
+  const size_t n = 300, d = dynamic.size();
+  size_t at = 32;
+  EXPECT_EQ(HalvesAt(d16, at, 3 * n), got.positions);
+  at += 2 * 3 * n;
+  EXPECT_EQ(HalvesAt(d16, at, 4 * n), got.rotations);
+  at += 2 * 4 * n;
+  const std::vector<float> scales = HalvesAt(d16, at, 3 * d), opacities = HalvesAt(d16, at + 6 * d, d);
+  const std::vector<float> sh = HalvesAt(d16, at + 8 * d, 12 * d);
+  EXPECT_EQ(at + 8 * d + 24 * d, d16.size());
+  for (size_t j = 0; j < d; ++j) {
+    const int g = dynamic[j];
+    EXPECT_EQ(std::vector<float>(scales.begin() + 3 * j, scales.begin() + 3 * j + 3),
+              std::vector<float>(got.scales.begin() + 3 * g, got.scales.begin() + 3 * g + 3));
+    EXPECT_EQ(opacities[j], got.opacities[g]);
+    EXPECT_EQ(std::vector<float>(sh.begin() + 12 * j, sh.begin() + 12 * j + 12),
+              std::vector<float>(got.sh.begin() + 12 * g, got.sh.begin() + 12 * g + 12));
   }
 }
 
