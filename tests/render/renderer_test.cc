@@ -6,12 +6,15 @@
 // threshold (α = 1/255, or T' = 1e-4), which one path blends and the other skips. A tie moves one
 // pixel by at most α·T·|c − rest| ≤ 3/255 (α-tie) or T·|c − bg| ≤ 0.01·2 (T-tie: T < 0.01 there),
 // so kTieBound. Ties are rare (a real bug moves many pixels, or one pixel by more): at most
-// MaxTies(pixels) per image.
+// MaxTies(pixels) per image. Every comparison asserts which raster kernel ran: AVX2 when asked
+// for, AVX-512 when asked for on a CPU that has it (checked here with CPUID, not through the
+// renderer), so a machine with AVX-512 fails if the AVX-512 kernel never ran.
 #include "core/render/renderer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 
 #include "core/render/render_reference.h"
@@ -76,12 +79,27 @@ void ExpectMatches(Renderer& renderer, const RenderOutput& ref, const GaussianCl
   EXPECT_EQ(fast.rgb, again.rgb) << what;
 }
 
+// AVX-512 as the AVX-512 kernel needs it (F, DQ, BW, VL), asked of the CPU directly.
+bool CpuHasAvx512() {
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+}
+
+// The raster kernels that ran in this process's comparisons.
+std::set<std::string>& KernelsRun() {
+  static std::set<std::string> kernels;
+  return kernels;
+}
+
 // Both kernels (AVX2 always; AVX-512 where the CPU has it) against the reference.
 void ExpectMatchesReference(const GaussianCloud& cloud, const Camera& camera,
                             const RenderOptions& options, int threads, const std::string& what) {
   const RenderOutput ref = RenderReference(cloud, camera, options);
   for (RasterKernel kernel : {RasterKernel::kAvx2, RasterKernel::kAvx512}) {
     Renderer renderer(threads, kernel);
+    const std::string expected = kernel == RasterKernel::kAvx512 && CpuHasAvx512() ? "avx512" : "avx2";
+    EXPECT_EQ(renderer.kernel_name(), expected) << what;
+    if (KernelsRun().insert(renderer.kernel_name()).second) std::printf("raster kernel ran: %s\n", renderer.kernel_name());
     ExpectMatches(renderer, ref, cloud, camera, options, what + " kernel " + renderer.kernel_name());
   }
 }
@@ -178,6 +196,17 @@ TEST(Renderer, ReportsTheWorstDifferenceSeen) {
               "max %.3g\n", Seen().worst, Seen().ties, Seen().worst_tie);
   RecordProperty("max_abs_diff", std::to_string(Seen().worst));
   RecordProperty("tie_pixels", Seen().ties);
+  std::string kernels;
+  for (const std::string& k : KernelsRun()) kernels += (kernels.empty() ? "" : ",") + k;
+  std::printf("raster kernels compared with the reference: %s (CPU %s AVX-512)\n", kernels.c_str(),
+              CpuHasAvx512() ? "has" : "lacks");
+  RecordProperty("raster_kernels", kernels);
+  EXPECT_EQ(KernelsRun().count("avx512"), CpuHasAvx512() ? 1u : 0u) << "kernels run: " << kernels;
+}
+
+TEST(Renderer, AutomaticDispatchPicksAvx512WhereTheCpuHasIt) {
+  EXPECT_EQ(Renderer(1).kernel_name(), std::string(CpuHasAvx512() ? "avx512" : "avx2"));
+  EXPECT_EQ(Renderer(1, RasterKernel::kAvx2).kernel_name(), std::string("avx2"));
 }
 
 TEST(Renderer, EmptySceneIsBackground) {
