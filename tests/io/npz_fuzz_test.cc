@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -127,42 +128,65 @@ struct Tally {
   int rejected_by_model = 0;  // HeadModelFromNpz failed
 };
 
-void RunOne(const std::string& bytes, Tally& tally) {
+// Loads `bytes` as a head model; the model if it loads. An error must carry a message.
+std::optional<HeadModel> RunOne(const std::string& bytes, Tally& tally) {
   absl::StatusOr<Npz> npz = ParseNpz(bytes);
   if (!npz.ok()) {
     EXPECT_FALSE(npz.status().message().empty());
     ++tally.rejected_by_zip;
-    return;
+    return std::nullopt;
   }
   absl::StatusOr<HeadModel> model = HeadModelFromNpz(*npz, "fuzz");
   if (!model.ok()) {
     EXPECT_FALSE(model.status().message().empty());
     ++tally.rejected_by_model;
-    return;
+    return std::nullopt;
   }
   EXPECT_GT(model->num_vertices(), 0);
   ++tally.ok;
+  return *std::move(model);
 }
 
-TEST(NpzFuzzTest, MutatedArchivesNeverCrash) {
-  absl::StatusOr<Npz> npz = HeadModelToNpz(SmallModel());
+// Every array of `model`, as the bytes of its STORED npz.
+std::string ModelBytes(const HeadModel& model) {
+  absl::StatusOr<Npz> npz = HeadModelToNpz(model);
+  EXPECT_TRUE(npz.ok()) << npz.status();
+  absl::StatusOr<std::string> bytes = npz.ok() ? SerializeNpz(*npz, false) : npz.status();
+  return bytes.ok() ? *bytes : "";
+}
+
+// ZIP CRC-32s cover every member's bytes and the central directory sits at the end, so damage to
+// an archive is either rejected or harmless: whatever loads is exactly the original model, and
+// no truncated archive loads.
+TEST(NpzFuzzTest, MutatedArchivesNeverCrashNorLoadAsOtherData) {
+  const HeadModel original = SmallModel();
+  const std::string original_bytes = ModelBytes(original);
+  absl::StatusOr<Npz> npz = HeadModelToNpz(original);
   ASSERT_TRUE(npz.ok()) << npz.status();
   for (bool compress : {false, true}) {
     SCOPED_TRACE(compress ? "deflate" : "stored");
     absl::StatusOr<std::string> bytes = SerializeNpz(*npz, compress);
     ASSERT_TRUE(bytes.ok()) << bytes.status();
     Tally clean;
-    RunOne(*bytes, clean);
-    ASSERT_EQ(clean.ok, 1) << "the unmutated archive must load";
+    ASSERT_TRUE(RunOne(*bytes, clean).has_value()) << "the unmutated archive must load";
     Mutator mutator(compress ? 2 : 1, *bytes);
     Tally tally;
+    int truncated = 0;
     constexpr int kIterations = 1500;
-    for (int i = 0; i < kIterations; ++i) RunOne(mutator.Mutate(*bytes), tally);
-    EXPECT_EQ(tally.ok + tally.rejected_by_zip + tally.rejected_by_model, kIterations);
+    for (int i = 0; i < kIterations; ++i) {
+      const std::string mutated = mutator.Mutate(*bytes);
+      const std::optional<HeadModel> model = RunOne(mutated, tally);
+      if (mutated.size() < bytes->size() && bytes->compare(0, mutated.size(), mutated) == 0) {
+        ++truncated;
+        EXPECT_FALSE(model.has_value()) << "a " << mutated.size() << "-byte prefix of the archive loaded";
+      }
+      if (model) EXPECT_EQ(ModelBytes(*model), original_bytes) << "mutation " << i << " loaded as other data";
+    }
+    EXPECT_GT(truncated, kIterations / 8);
     EXPECT_GT(tally.rejected_by_zip + tally.rejected_by_model, kIterations / 2);
-    std::printf("[ fuzz ] %s: %d ok, %d rejected by ParseNpz, %d by HeadModelFromNpz\n",
-                compress ? "deflate" : "stored", tally.ok, tally.rejected_by_zip,
-                tally.rejected_by_model);
+    std::printf("[ fuzz ] %s: %d ok (all the original model), %d rejected by ParseNpz, %d by HeadModelFromNpz, "
+                "%d truncations\n",
+                compress ? "deflate" : "stored", tally.ok, tally.rejected_by_zip, tally.rejected_by_model, truncated);
   }
 }
 
