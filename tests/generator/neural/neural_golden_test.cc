@@ -23,7 +23,11 @@
 //   AgoraDisplacementFromHeadMatchesLbsShapedMesh   D(β) from the procedural head's own UV
 //                           bindings against its LBS v_shaped at zero pose, interpolated per texel
 //
-// Tolerance: max|Δ| ≤ 1e-4·max|ref| per tensor.
+// Tolerance, per channel c of each HWC tensor (all channels of a pixel contiguous; a vector is one
+// channel): max|Δ_c| ≤ 2e-5·max|ref_c|, so an error confined to a small channel (opacity, scale,
+// rotation of the attribute maps) is not hidden by a large one (measured ≤ 6.4e-6). The negative
+// control (a 1e-3 change of one noise strength) must land ≥ 10× above it (measured 29×). The
+// D(β)-vs-LBS check compares with a float difference of positions, not torch, and keeps 1e-4.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "core/avatar/attribute_maps.h"
 #include "core/generator/neural/condition_maps.h"
 #include "core/generator/neural/conv_onednn.h"
 #include "core/generator/neural/neural_generator.h"
@@ -48,7 +53,9 @@
 namespace gaia {
 namespace {
 
-constexpr double kRelTolerance = 1e-4;
+constexpr double kRelTolerance = 2e-5;
+// AgoraDisplacementFromHeadMatchesLbsShapedMesh compares with a float difference of positions.
+constexpr double kLbsDifferenceTolerance = 1e-4;
 
 std::string RunReference(const std::string& what, const std::filesystem::path& dir) {
   const CommandResult r = RunCommand(std::string("OMP_NUM_THREADS=2 ") + GAIA_PYTHON,
@@ -57,13 +64,25 @@ std::string RunReference(const std::string& what, const std::filesystem::path& d
   return r.exit_code == 0 ? "" : "reference failed (python3 with torch is required): " + r.output;
 }
 
-double MaxRelError(const float* got, const std::vector<float>& want) {
-  double max_diff = 0, max_ref = 0;
+struct ChannelError {
+  double relative = 0;  // max over channels c of max|Δ_c| / max|ref_c|
+  int channel = 0;      // the channel that gives it
+};
+
+// `got` and `want` hold HWC values with `channels` channels (innermost).
+ChannelError MaxChannelRelError(const float* got, const std::vector<float>& want, int channels) {
+  std::vector<double> max_diff(channels, 0.0), max_ref(channels, 0.0);
   for (size_t i = 0; i < want.size(); ++i) {
-    max_diff = std::max(max_diff, std::abs(static_cast<double>(got[i]) - want[i]));
-    max_ref = std::max(max_ref, std::abs(static_cast<double>(want[i])));
+    const size_t c = i % static_cast<size_t>(channels);
+    max_diff[c] = std::max(max_diff[c], std::abs(static_cast<double>(got[i]) - want[i]));
+    max_ref[c] = std::max(max_ref[c], std::abs(static_cast<double>(want[i])));
   }
-  return max_diff / std::max(max_ref, 1e-30);
+  ChannelError worst;
+  for (int c = 0; c < channels; ++c) {
+    const double e = max_diff[c] / std::max(max_ref[c], 1e-30);
+    if (e > worst.relative) worst = {e, c};
+  }
+  return worst;
 }
 
 std::vector<float> Read(const Safetensors& st, const std::string& name) {
@@ -76,12 +95,14 @@ std::vector<float> Read(const Safetensors& st, const std::string& name) {
   return v.ok() ? *v : std::vector<float>{};
 }
 
-#define EXPECT_CLOSE(got, want, what)                                        \
-  do {                                                                       \
-    const double e_ = MaxRelError(got, want);                                \
-    std::printf("  %-40s max rel err %.3g\n", std::string(what).c_str(), e_); \
-    EXPECT_LE(e_, kRelTolerance) << what;                                    \
+#define EXPECT_CLOSE_TO(got, want, channels, tolerance, what)                                       \
+  do {                                                                                               \
+    const ChannelError e_ = MaxChannelRelError(got, want, channels);                                 \
+    std::printf("  %-44s max rel err %.3g (channel %d of %d)\n", std::string(what).c_str(), e_.relative, \
+                e_.channel, channels);                                                               \
+    EXPECT_LE(e_.relative, tolerance) << what << ", channel " << e_.channel;                         \
   } while (false)
+#define EXPECT_CLOSE(got, want, channels, what) EXPECT_CLOSE_TO(got, want, channels, kRelTolerance, what)
 
 std::vector<std::shared_ptr<const ConvBackend>> Backends() {
   return {std::shared_ptr<const ConvBackend>(NewReferenceConvBackend()),
@@ -100,7 +121,7 @@ TEST(NeuralGolden, LayersMatchTorch) {
   EXPECT_EQ(mapping->num_layers(), 8);
   std::vector<float> w(512), scratch;
   mapping->Map(Read(*io, "mapping.z"), Read(*io, "mapping.c"), 0.7f, w, scratch);
-  EXPECT_CLOSE(w.data(), Read(*io, "mapping.w"), "mapping (8 fc, c 25, psi 0.7)");
+  EXPECT_CLOSE(w.data(), Read(*io, "mapping.w"), 1, "mapping (8 fc, c 25, psi 0.7)");
 
   struct Case { const char* name; int cin, res, up; std::optional<float> clamp; };
   for (const Case& c : {Case{"conv1_512", 512, 16, 1, {}}, Case{"conv0_512", 512, 16, 2, {}},
@@ -118,15 +139,15 @@ TEST(NeuralGolden, LayersMatchTorch) {
       layer->Modulate(ws.data(), state);
       if (c.up == 2) {
         state.conv->Run(x.data(), state.weight.data(), deconv.data(), nullptr);
-        EXPECT_CLOSE(deconv.data(), Read(*io, std::string(c.name) + ".deconv"), tag + " deconv");
+        EXPECT_CLOSE(deconv.data(), Read(*io, std::string(c.name) + ".deconv"), s.cout, tag + " deconv");
         FirAfterDeconv(deconv.data(), c.res / 2, c.res / 2, s.cout, fir_tmp.data(), y.data(), nullptr);
       } else {
         state.conv->Run(x.data(), state.weight.data(), y.data(), nullptr);
       }
-      EXPECT_CLOSE(y.data(), Read(*io, std::string(c.name) + ".conv"), tag + " conv");
+      EXPECT_CLOSE(y.data(), Read(*io, std::string(c.name) + ".conv"), s.cout, tag + " conv");
       ThreadPool pool(2);
       layer->Forward(ws.data(), x.data(), state, deconv.data(), fir_tmp.data(), y.data(), &pool);
-      EXPECT_CLOSE(y.data(), Read(*io, std::string(c.name) + ".y"), tag + " output");
+      EXPECT_CLOSE(y.data(), Read(*io, std::string(c.name) + ".y"), s.cout, tag + " output");
     }
   }
 
@@ -135,10 +156,10 @@ TEST(NeuralGolden, LayersMatchTorch) {
   ModulatedLayerState state = rgb->NewState();
   std::vector<float> y(8 * 8 * 23);
   rgb->Forward(Read(*io, "torgb.w").data(), Read(*io, "torgb.x").data(), 64, state, y.data(), false, nullptr);
-  EXPECT_CLOSE(y.data(), Read(*io, "torgb.y"), "torgb 512->23");
+  EXPECT_CLOSE(y.data(), Read(*io, "torgb.y"), 23, "torgb 512->23");
   std::vector<float> up(16 * 16 * 23);
   Upsample2d(Read(*io, "upsample.x").data(), 8, 8, 23, up.data(), nullptr);
-  EXPECT_CLOSE(up.data(), Read(*io, "upsample.y"), "upsample2d");
+  EXPECT_CLOSE(up.data(), Read(*io, "upsample.y"), 23, "upsample2d");
 }
 
 struct E2eCase {
@@ -189,13 +210,13 @@ TEST(NeuralGolden, TwoBranchMatchesTorch) {
       EXPECT_EQ(c.generator->resolution(), 32);
       auto id = c.generator->GenerateIdentity(c.spec, &pool);
       ASSERT_TRUE(id.ok()) << id.status();
-      EXPECT_CLOSE(id->w_s.data(), Read(*io, "w"), tag + " w_s");
-      EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), tag + " identity maps");
+      EXPECT_CLOSE(id->w_s.data(), Read(*io, "w"), 1, tag + " w_s");
+      EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), kAttrChannels, tag + " identity maps");
       auto shared = std::make_shared<const GeneratedIdentity>(*id);
       if (mode != "none") {
         AttributeMaps delta;
         RunExpression(*c.generator, shared, c.cond, delta, &pool);
-        EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), tag + " expression offsets");
+        EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), kAttrChannels, tag + " expression offsets");
       }
       // Determinism: the same spec with no pool (one thread of ours) gives the same bits.
       auto again = c.generator->GenerateIdentity(c.spec, nullptr);
@@ -222,9 +243,10 @@ TEST(NeuralGolden, ToleranceCatchesAOneInAThousandWeightChange) {
   ASSERT_NE(c.generator, nullptr);
   auto id = c.generator->GenerateIdentity(c.spec, nullptr);
   ASSERT_TRUE(id.ok());
-  const double e = MaxRelError(id->maps.values.data(), Read(*io, "maps"));
-  std::printf("  negative control: max rel err %.3g\n", e);
-  EXPECT_GT(e, kRelTolerance);
+  const ChannelError e = MaxChannelRelError(id->maps.values.data(), Read(*io, "maps"), kAttrChannels);
+  std::printf("  negative control: max rel err %.3g (channel %d), %.1f× the tolerance\n", e.relative, e.channel,
+              e.relative / kRelTolerance);
+  EXPECT_GE(e.relative, 10 * kRelTolerance);
 }
 
 TEST(NeuralGolden, ConvertedStateDictMatchesTorch) {
@@ -248,11 +270,11 @@ TEST(NeuralGolden, ConvertedStateDictMatchesTorch) {
     ASSERT_NE(e.generator, nullptr);
     auto id = e.generator->GenerateIdentity(e.spec, nullptr);
     ASSERT_TRUE(id.ok()) << id.status();
-    EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), "converted " + c.mode + " identity maps");
+    EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), kAttrChannels, "converted " + c.mode + " identity maps");
     if (c.mode == "fork") {
       AttributeMaps delta;
       RunExpression(*e.generator, std::make_shared<const GeneratedIdentity>(*id), e.cond, delta, nullptr);
-      EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), "converted fork expression offsets");
+      EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), kAttrChannels, "converted fork expression offsets");
     }
   }
 }
@@ -268,7 +290,7 @@ TEST(NeuralGolden, AgoraConditionedLayersMatchTorch) {
   struct Case { const char* name; int res, up; };
   for (const Case& c : {Case{"conv0_cond", 16, 2}, Case{"conv1_cond", 16, 1}}) {
     const std::string name = c.name;
-    EXPECT_CLOSE(condition.at(c.res / c.up), Read(*io, name + ".cond"), name + " resized normalised condition");
+    EXPECT_CLOSE(condition.at(c.res / c.up), Read(*io, name + ".cond"), 3, name + " resized normalised condition");
     auto layer = SynthesisLayer::Load(*weights, name, 512, c.res, c.up, {}, 3);
     ASSERT_TRUE(layer.ok()) << layer.status();
     const std::vector<float> x = Read(*io, name + ".x");
@@ -282,7 +304,7 @@ TEST(NeuralGolden, AgoraConditionedLayersMatchTorch) {
       ThreadPool pool(2);
       layer->Forward(ws.data(), x.data(), state, deconv.data(), fir_tmp.data(), y.data(), &pool,
                      condition.at(c.res / c.up), concat.data());
-      EXPECT_CLOSE(y.data(), Read(*io, name + ".y"), name + " " + std::string(backend->name()) + " output");
+      EXPECT_CLOSE(y.data(), Read(*io, name + ".y"), s.cout, name + " " + std::string(backend->name()) + " output");
     }
   }
 }
@@ -327,7 +349,7 @@ TEST(NeuralGolden, AgoraMatchesTorch) {
   auto displacement = DisplacementFromIo(*io, 32);
   ASSERT_TRUE(displacement.ok()) << displacement.status();
   const std::vector<float> beta = Read(*io, "beta");
-  EXPECT_CLOSE(displacement->Compute(beta).data(), Read(*io, "displacement"), "agora UV displacement D(beta)");
+  EXPECT_CLOSE(displacement->Compute(beta).data(), Read(*io, "displacement"), 3, "agora UV displacement D(beta)");
   auto shared_displacement = std::make_shared<const UvDisplacement>(*displacement);
 
   ThreadPool pool(2);
@@ -344,11 +366,11 @@ TEST(NeuralGolden, AgoraMatchesTorch) {
     spec.truncation = Read(*io, "psi")[0];
     auto id = (*g)->GenerateIdentity(spec, &pool);
     ASSERT_TRUE(id.ok()) << id.status();
-    EXPECT_CLOSE(id->w_s.data(), Read(*io, "w"), tag + " w_s");
-    EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), tag + " identity maps");
+    EXPECT_CLOSE(id->w_s.data(), Read(*io, "w"), 1, tag + " w_s");
+    EXPECT_CLOSE(id->maps.values.data(), Read(*io, "maps"), kAttrChannels, tag + " identity maps");
     AttributeMaps delta;
     RunExpression(**g, std::make_shared<const GeneratedIdentity>(*id), Read(*io, "cond"), delta, &pool);
-    EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), tag + " masked expression offsets");
+    EXPECT_CLOSE(delta.values.data(), Read(*io, "delta"), kAttrChannels, tag + " masked expression offsets");
   }
   auto no_head = NeuralGenerator::Load(*weights, {});
   ASSERT_FALSE(no_head.ok());
@@ -394,7 +416,9 @@ TEST(NeuralGolden, AgoraDisplacementFromHeadMatchesLbsShapedMesh) {
     for (int c = 0; c < 3; ++c) want[static_cast<size_t>(bindings->texel[g]) * 3 + c] = d[c];
   }
   const std::vector<float> got = displacement->Compute(params.shape);
-  EXPECT_CLOSE(got.data(), want, "D(beta) vs LBS v_shaped on the procedural head");
+  // Not a comparison with torch: `want` is a difference of float positions (v_shaped − v_template,
+  // |v| ≈ 0.1 m for |D| ≈ 1e-3 m), so it carries ~ε·|v|/|D| ≈ 1e-5 of its own rounding per channel.
+  EXPECT_CLOSE_TO(got.data(), want, 3, kLbsDifferenceTolerance, "D(beta) vs LBS v_shaped on the procedural head");
   EXPECT_GT(*std::max_element(want.begin(), want.end()), 1e-3f);  // β moves the head
 }
 
