@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "gtest/gtest.h"
+#include "server/avatar_runtime.h"
 #include "server/identity_cache.h"
 #include "server/identity_id.h"
 #include "server/identity_registry.h"
@@ -31,6 +32,21 @@ TEST(IdentityId, IsAStableContentAddress) {
   ServerIdentitySpec z = Spec(0);
   z.spec.z = {1.0f, 2.0f};
   EXPECT_NE(IdentityId(fp, z), IdentityId(fp, Spec(0)));
+}
+
+// Pinned content addresses. Changing any of these literals orphans every saved registry: the
+// files under --data-dir/identities/ stop hashing to their names (skipped at start-up) and the
+// ids clients kept become NOT_FOUND. Change them only together with a migration of registries.
+TEST(IdentityId, IsPinned) {
+  const ServerIdentitySpec spec = Spec(3, {0.5f, -0.25f});
+  EXPECT_EQ(CanonicalSpec(spec), "generator=procedural\nseed=3\nshape=3f000000,be800000,\ntruncation=3f333333\n");
+  // SHA-256 of the fingerprint, "\n" and the canonical spec (the literal is Python's hashlib's).
+  EXPECT_EQ(IdentityId(std::string(64, 'a'), spec), "0a5e18b0c57ca8036d38d74ff9a6e9876be3cc697184c13f842e3e22874277a6");
+  // What gaia-server answers CreateIdentity{seed: 3, shape: [0.5, -0.25]} with, for the embedded
+  // procedural head at the default --uv-resolution 256.
+  const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
+  EXPECT_EQ(fp, "31339109d44738f3e0358ab1e1f86a53bda7970230fbce6e52a0a17aeac98904");
+  EXPECT_EQ(IdentityId(fp, spec), "e5a1f9a3c3944530c936688bba08f795754a322bb2edd87ffa6a07a727988b18");
 }
 
 TEST(IdentityRegistry, PersistsAcrossInstancesAndSkipsForeignFiles) {
