@@ -186,6 +186,21 @@ TEST_F(ServerEveryField, EveryPoseAndExpressionFieldChangesTheGaussians) {
   }
 }
 
+// "equal", or how many values differ and the first that does.
+std::string Difference(const std::vector<float>& got, const std::vector<float>& want) {
+  if (got.size() != want.size()) return std::to_string(got.size()) + " values, expected " + std::to_string(want.size());
+  size_t differing = 0, first = 0;
+  for (size_t i = want.size(); i-- > 0;) {
+    if (std::memcmp(&got[i], &want[i], sizeof(float)) != 0) {
+      ++differing;
+      first = i;
+    }
+  }
+  if (differing == 0) return "equal";
+  return std::to_string(differing) + " of " + std::to_string(want.size()) + " differ, first [" + std::to_string(first) +
+         "]: " + std::to_string(got[first]) + " vs " + std::to_string(want[first]);
+}
+
 TEST_F(ServerEveryField, GaussiansF32MatchTheInProcessPipelineBitForBit) {
   const AnimateResult r = Stream(v1::GAUSSIANS_F32);
   const std::vector<GaussianCloud> clouds = DecodedClouds(r);
@@ -193,11 +208,11 @@ TEST_F(ServerEveryField, GaussiansF32MatchTheInProcessPipelineBitForBit) {
   for (size_t i = 0; i < frames_.size(); ++i) {
     SCOPED_TRACE("frame " + std::to_string(i));
     const GaussianCloud& want = expected_->Gaussians(frames_[i].params);
-    EXPECT_EQ(clouds[i].positions, want.positions);
-    EXPECT_EQ(clouds[i].rotations, want.rotations);
-    EXPECT_EQ(clouds[i].scales, want.scales);
-    EXPECT_EQ(clouds[i].opacities, want.opacities);
-    EXPECT_EQ(clouds[i].sh, want.sh);
+    EXPECT_EQ(Difference(clouds[i].positions, want.positions), "equal") << "positions";
+    EXPECT_EQ(Difference(clouds[i].rotations, want.rotations), "equal") << "rotations";
+    EXPECT_EQ(Difference(clouds[i].scales, want.scales), "equal") << "scales";
+    EXPECT_EQ(Difference(clouds[i].opacities, want.opacities), "equal") << "opacities";
+    EXPECT_EQ(Difference(clouds[i].sh, want.sh), "equal") << "sh";
   }
 }
 
