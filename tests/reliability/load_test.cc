@@ -1,97 +1,129 @@
-// Load: kStreams gaia-client replays (LOSSLESS JPEG, paced at kFps) of a GAIA_LOAD_SECONDS
-// (default 120) track held open together on one gaia-server while its resident memory is
-// sampled. Every replay must exit 0 with every frame delivered and none dropped; the streams must
-// share the renderer fairly (the slowest at least half the fastest: the executor is round-robin);
-// and memory must stop growing once warm (the last third of the samples within 10% + 32 MiB of
-// the RSS at the end of the first quarter). The figures go to the test's output
-// (docs/RELIABILITY.md records them).
+// Load: kStreams LOSSLESS JPEG streams (96², 3 identities) held open together on one gaia-server
+// for GAIA_LOAD_SECONDS (default 120) while its resident memory is sampled every 2 s. The streams
+// are unpaced and closed-loop: each keeps kInFlight frames sent but not yet received, so it always
+// has a frame waiting and its rate is whatever the server's scheduling gives it (not a pace the
+// client sets, and no backlog piles up in the transport). Every frame must be delivered, in
+// order, none dropped; the streams must share the executor fairly (frames received while all were
+// running: the fewest at least kMinFairShare of the most; the executor is round-robin); and memory
+// must stop growing once warm: no sample of the last third more than kMaxLateGrowthKib above the
+// sample that starts it. The figures go to the test's output (docs/RELIABILITY.md records them).
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
-#include <regex>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "tests/reliability/reliability_support.h"
 #include "tests/server/server_process.h"
-#include "tests/test_util.h"
 
 namespace gaia {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 constexpr int kStreams = 6;
-constexpr int kFps = 10;
+constexpr int64_t kInFlight = 3;
+// Round-robin gives every ready stream one frame per turn: the counts differ by a frame or two.
+// One stream served twice per turn would give 0.5.
+constexpr double kMinFairShare = 0.9;
+// A leak of 1 KB per frame adds tens of MiB over the last third at these frame rates.
+constexpr int64_t kMaxLateGrowthKib = 2 * 1024;
 
 int LoadSeconds() {
   const char* seconds = std::getenv("GAIA_LOAD_SECONDS");
   return seconds ? std::atoi(seconds) : 120;
 }
 
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+// One closed-loop stream: the writer waits while kInFlight frames are unanswered.
+struct ClosedLoop {
+  std::mutex mu;
+  std::condition_variable answered;
+  int64_t received = 0;
+  std::vector<Clock::time_point> arrivals;
+
+  bool MaySend(int64_t written, Clock::time_point stop) {
+    std::unique_lock lock(mu);
+    answered.wait_until(lock, stop, [&] { return written - received < kInFlight; });
+    return Clock::now() < stop;
+  }
+  void Received(int64_t frames) {
+    std::lock_guard lock(mu);
+    received = frames;
+    arrivals.push_back(Clock::now());
+    answered.notify_all();
+  }
+};
 
 TEST(Load, StreamsHeldForMinutesKeepRssBoundedAndShareFairly) {
   auto server = ServerProcess::Start({"--uv-resolution", "64", "--threads", "2"});
   ASSERT_NE(server, nullptr);
-  const auto dir = ScratchDir();
-  const std::string track = (dir / "track.npz").string();
-  const int frames = LoadSeconds() * kFps;
-  ASSERT_EQ(RunCommand(GAIA_CLIENT_BINARY, "make-demo-track " + track + " --seconds " +
-                                                std::to_string(LoadSeconds()) + " --fps " + std::to_string(kFps))
-                .exit_code,
-            0);
-  std::vector<std::unique_ptr<ClientProcess>> clients;
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) ids.push_back(CreateIdentity(*server->Stub(), 100 + i));
+  std::vector<ClosedLoop> loops(kStreams);
+  std::vector<StreamOutcome> outcomes(kStreams);
+  const Clock::time_point stop = Clock::now() + std::chrono::seconds(LoadSeconds());
+  std::vector<std::thread> streams;
   for (int s = 0; s < kStreams; ++s) {
-    clients.push_back(std::make_unique<ClientProcess>(
-        std::vector<std::string>{"--server", server->address(), "replay", track, "--seed", std::to_string(100 + s % 3),
-                                 "--fps", std::to_string(kFps), "--policy", "lossless", "--resolution", "96"},
-        (dir / ("client" + std::to_string(s) + ".log")).string()));
+    streams.emplace_back([&, s] {
+      auto stub = server->Stub();  // a channel per stream, as separate clients have
+      outcomes[s] = StreamWhile(
+          *stub, ids[s % ids.size()], 96, [&](int64_t written) { return loops[s].MaySend(written, stop); }, true,
+          [&](int64_t frames) { loops[s].Received(frames); });
+    });
   }
-  std::atomic<bool> streaming = true;
   std::vector<int64_t> rss;
-  std::thread sampler([&] {
-    while (streaming) {
-      rss.push_back(RssKib(server->pid()));
-      std::this_thread::sleep_for(std::chrono::seconds(2));
-    }
-  });
-  std::vector<int> exit_codes;
-  for (auto& client : clients) exit_codes.push_back(ExitStatus(client->Release()));
-  streaming = false;
-  sampler.join();
-
-  double min_fps = 1e9, max_fps = 0;
-  const std::regex stats("stats frames=(\\d+) sent=(\\d+) dropped=(\\d+) fps=([0-9.]+)");
-  for (int s = 0; s < kStreams; ++s) {
-    const std::string output = ReadText(dir / ("client" + std::to_string(s) + ".log"));
-    EXPECT_EQ(exit_codes[s], 0) << "stream " << s << ": " << output;
-    std::smatch m;
-    if (!std::regex_search(output, m, stats)) {
-      ADD_FAILURE() << "stream " << s << ": no stats line in " << output;
-      continue;
-    }
-    EXPECT_EQ(std::stoi(m[1]), frames) << "stream " << s << ": LOSSLESS delivers every frame";
-    EXPECT_EQ(std::stoi(m[2]), frames) << "stream " << s;
-    EXPECT_EQ(std::stoi(m[3]), 0) << "stream " << s;
-    const double fps = std::stod(m[4]);
-    min_fps = std::min(min_fps, fps);
-    max_fps = std::max(max_fps, fps);
-    std::printf("stream %d: %s frames at %.1f fps\n", s, m[1].str().c_str(), fps);
+  while (Clock::now() < stop) {
+    rss.push_back(RssKib(server->pid()));
+    std::this_thread::sleep_for(std::chrono::seconds(2));
   }
-  EXPECT_GE(min_fps, 0.5 * max_fps) << "unfair sharing: " << min_fps << " vs " << max_fps << " fps";
+  for (auto& t : streams) t.join();
 
-  ASSERT_GE(rss.size(), 8u) << "too few RSS samples";
-  const int64_t warm = rss[rss.size() / 4];
-  const int64_t late = *std::max_element(rss.end() - static_cast<ptrdiff_t>(rss.size() / 3), rss.end());
-  std::printf("RSS KiB: warm %lld, late max %lld, samples:", static_cast<long long>(warm),
-              static_cast<long long>(late));
+  // The window in which every stream was running: from the last first frame to the first last one.
+  Clock::time_point from = Clock::time_point::min(), to = Clock::time_point::max();
+  for (const ClosedLoop& l : loops) {
+    if (l.arrivals.empty()) continue;
+    from = std::max(from, l.arrivals.front());
+    to = std::min(to, l.arrivals.back());
+  }
+  int64_t fewest = INT64_MAX, most = 0;
+  for (int s = 0; s < kStreams; ++s) {
+    const StreamOutcome& o = outcomes[s];
+    EXPECT_TRUE(o.status.ok()) << "stream " << s << ": " << o.status.error_message();
+    EXPECT_GT(o.written, 0) << "stream " << s;
+    EXPECT_EQ(o.frames, o.written) << "stream " << s << ": LOSSLESS delivers every frame sent";
+    EXPECT_EQ(o.stats.frames_sent(), static_cast<uint64_t>(o.written)) << "stream " << s;
+    EXPECT_EQ(o.stats.frames_dropped_stale(), 0u) << "stream " << s;
+    const auto& a = loops[s].arrivals;
+    const int64_t in_window = std::count_if(a.begin(), a.end(), [&](Clock::time_point t) { return t >= from && t <= to; });
+    fewest = std::min(fewest, in_window);
+    most = std::max(most, in_window);
+    std::printf("stream %d: %lld frames, %.1f fps, %lld while all ran\n", s, static_cast<long long>(o.frames), o.fps(),
+                static_cast<long long>(in_window));
+  }
+  const double share = most > 0 ? static_cast<double>(fewest) / static_cast<double>(most) : 0;
+  std::printf("fair share: fewest/most frames while all %d streams ran (%.1f s) = %.3f\n", kStreams,
+              std::chrono::duration<double>(to - from).count(), share);
+  EXPECT_GE(share, kMinFairShare) << "unfair sharing: " << fewest << " vs " << most << " frames";
+
+  ASSERT_GE(rss.size(), 6u) << "too few RSS samples";
+  const size_t third = rss.size() - rss.size() / 3;
+  const int64_t base = rss[third];
+  const int64_t late = *std::max_element(rss.begin() + static_cast<ptrdiff_t>(third), rss.end());
+  std::printf("RSS KiB: last third from %lld, max %lld (%+lld); samples:", static_cast<long long>(base),
+              static_cast<long long>(late), static_cast<long long>(late - base));
   for (int64_t kib : rss) std::printf(" %lld", static_cast<long long>(kib));
   std::printf("\n");
-  EXPECT_GT(warm, 0);
-  EXPECT_LE(late, warm + warm / 10 + 32 * 1024) << "resident memory kept growing under steady load";
+  EXPECT_GT(base, 0);
+  if (RunsUnderSanitizer(server->pid())) {
+    std::printf("sanitizer runtime in the server: its RSS is not bounded here\n");
+    return;
+  }
+  EXPECT_LE(late - base, kMaxLateGrowthKib) << "resident memory kept growing under steady load";
 }
 
 }  // namespace

@@ -37,6 +37,17 @@ inline int64_t RssKib(pid_t pid) {
   return -1;
 }
 
+// Whether process `pid` runs with AddressSanitizer's or ThreadSanitizer's runtime (the asan and
+// tsan checks of tests/reliability/run.sh): their shadow memory and ASan's quarantine of freed
+// blocks make resident memory no measure of what the program keeps.
+inline bool RunsUnderSanitizer(pid_t pid) {
+  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
+  for (std::string line; std::getline(maps, line);) {
+    if (line.find("/libasan.so") != std::string::npos || line.find("/libtsan.so") != std::string::npos) return true;
+  }
+  return false;
+}
+
 // The body of GET http://127.0.0.1:port/path (HTTP/1.0: the server closes after the response).
 inline std::string HttpGet(int port, const std::string& path) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
