@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 #include <condition_variable>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 
@@ -105,9 +106,15 @@ std::string RenderGaussians(v1::AvatarService::Stub& stub, const std::string& id
 
 TEST(Faults, CachePressureServesEveryIdentityBitIdenticallyInBoundedMemory) {
   constexpr int kIdentities = 8, kRounds = 3;
-  // One 128² identity (~2.4 MB) fits in 4 MiB: every other request is a regeneration.
+  // One 128² identity (~2.7 MB) fits in 4 MiB: every other request is a regeneration. glibc's
+  // dynamic mmap threshold would keep freed identity-sized blocks in its arenas (RSS then swings
+  // by an identity or more between rounds, −6.5 to +6.6 MiB measured); a fixed 1 MiB threshold
+  // maps each block of a map's size and unmaps it when freed, so RSS follows what the server
+  // keeps (±8 KiB measured).
+  setenv("GLIBC_TUNABLES", "glibc.malloc.mmap_threshold=1048576", 1);
   auto server = ServerProcess::Start({"--uv-resolution", "128", "--threads", "2", "--cache-mb", "4",
                                       "--metrics-port", "0"});
+  unsetenv("GLIBC_TUNABLES");
   ASSERT_NE(server, nullptr);
   auto stub = server->Stub();
   std::vector<std::string> ids;
@@ -117,25 +124,41 @@ TEST(Faults, CachePressureServesEveryIdentityBitIdenticallyInBoundedMemory) {
     first[ids.back()] = RenderGaussians(*stub, ids.back());
     ASSERT_FALSE(first[ids.back()].empty());
   }
-  const int64_t rss_after_first_round = RssKib(server->pid());
+  const int64_t rss_after_first_round = SettledRssKib(server->pid());
+  std::string last;
   for (int round = 1; round < kRounds; ++round) {
     for (int i = 0; i < kIdentities; ++i) {
-      const std::string& id = ids[round % 2 ? kIdentities - 1 - i : i];
-      EXPECT_EQ(RenderGaussians(*stub, id), first[id]) << "identity " << id << ", round " << round;
+      last = ids[round % 2 ? kIdentities - 1 - i : i];
+      EXPECT_EQ(RenderGaussians(*stub, last), first[last]) << "identity " << last << ", round " << round;
     }
   }
-  const int64_t rss_end = RssKib(server->pid());
+  const int64_t rss_end = SettledRssKib(server->pid());
   const std::string metrics = HttpGet(server->metrics_port(), "/metrics");
   const double evictions = MetricValue(metrics, "gaia_identity_cache_evictions_total");
-  std::printf("cache pressure: %d identities, %g evictions, RSS KiB after round 1: %lld, after %d: %lld\n",
-              kIdentities, evictions, static_cast<long long>(rss_after_first_round), kRounds,
-              static_cast<long long>(rss_end));
+  // The one identity the budget holds now (the last one rendered) tells the size of each.
+  grpc::ClientContext ctx;
+  v1::GetIdentityRequest get;
+  get.set_id(last);
+  v1::Identity cached;
+  ASSERT_TRUE(stub->GetIdentity(&ctx, get, &cached).ok());
+  ASSERT_TRUE(cached.cached());
+  const int64_t identity_kib = cached.cached_bytes() / 1024;
+  std::printf("cache pressure: %d identities of %lld KiB, %g evictions, RSS KiB after round 1: %lld, after %d: %lld "
+              "(%+lld)\n",
+              kIdentities, static_cast<long long>(identity_kib), evictions,
+              static_cast<long long>(rss_after_first_round), kRounds, static_cast<long long>(rss_end),
+              static_cast<long long>(rss_end - rss_after_first_round));
   // Each round but the first starts on the identity the last one ended on (a hit); every other
   // request regenerates and evicts the one identity the budget holds.
   EXPECT_EQ(evictions, kRounds * (kIdentities - 1)) << "the cache should hold exactly one identity";
-  EXPECT_LE(rss_end, rss_after_first_round + 32 * 1024)
-      << "regenerations kept memory (a leak would add ~2.4 MB per regeneration, " << kIdentities * (kRounds - 1)
-      << " of them)";
+  if (RunsUnderSanitizer(server->pid())) {
+    std::printf("sanitizer runtime in the server: its RSS is not bounded here\n");
+    return;
+  }
+  // Less than one identity in all: a leak of any part of what a regeneration allocates (one
+  // attribute map is ~1.4 MB here) adds up over the regenerations.
+  EXPECT_LT(rss_end - rss_after_first_round, identity_kib)
+      << "regenerations kept memory (" << (kIdentities - 1) * (kRounds - 1) << " of them after round 1)";
 }
 
 }  // namespace

@@ -37,6 +37,19 @@ inline int64_t RssKib(pid_t pid) {
   return -1;
 }
 
+// VmRSS of `pid` once it has stopped changing (the same for 3 samples 100 ms apart, at most 3 s):
+// work that ends just after its response (a request's buffers freed) is not caught halfway.
+inline int64_t SettledRssKib(pid_t pid) {
+  int64_t last = RssKib(pid);
+  for (int same = 0, tries = 0; same < 3 && tries < 30; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const int64_t now = RssKib(pid);
+    same = now == last ? same + 1 : 0;
+    last = now;
+  }
+  return last;
+}
+
 // Whether process `pid` runs with AddressSanitizer's or ThreadSanitizer's runtime (the asan and
 // tsan checks of tests/reliability/run.sh): their shadow memory and ASan's quarantine of freed
 // blocks make resident memory no measure of what the program keeps.
