@@ -42,11 +42,15 @@ TEST(IdentityId, IsPinned) {
   EXPECT_EQ(CanonicalSpec(spec), "generator=procedural\nseed=3\nshape=3f000000,be800000,\ntruncation=3f333333\n");
   // SHA-256 of the fingerprint, "\n" and the canonical spec (the literal is Python's hashlib's).
   EXPECT_EQ(IdentityId(std::string(64, 'a'), spec), "0a5e18b0c57ca8036d38d74ff9a6e9876be3cc697184c13f842e3e22874277a6");
-  // What gaia-server answers CreateIdentity{seed: 3, shape: [0.5, -0.25]} with, for the embedded
-  // procedural head at the default --uv-resolution 256.
+  // What a release gaia-server answers CreateIdentity{seed: 3, shape: [0.5, -0.25]} with, for the
+  // embedded procedural head at the default --uv-resolution 256. The head's floats depend on FMA
+  // contraction, which gcc does from -O2 on: the -O1 sanitizer builds compute other bits (the
+  // fingerprint is 79e381e9… there, so every id differs), and the pin holds for release (NDEBUG).
   const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
+#ifdef NDEBUG
   EXPECT_EQ(fp, "31339109d44738f3e0358ab1e1f86a53bda7970230fbce6e52a0a17aeac98904");
   EXPECT_EQ(IdentityId(fp, spec), "e5a1f9a3c3944530c936688bba08f795754a322bb2edd87ffa6a07a727988b18");
+#endif
 }
 
 TEST(IdentityRegistry, PersistsAcrossInstancesAndSkipsForeignFiles) {
