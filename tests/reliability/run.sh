@@ -64,7 +64,7 @@ tsan() {
     build/release/tests/gaia_tests \
     --gtest_filter='ServerIntegration.*:AuthIntegration.PerClient*:Faults.*:Load.*:ForeignClients.Python*-ServerIntegration.GaussianBuffersMatchTheInProcessPipelineBitForBit:Faults.CachePressure*' \
     || rc=$?
-  /usr/bin/python3 tests/reliability/tsan_triage.py "$reports" "$PWD" || rc=1
+  /usr/bin/python3 tests/reliability/tsan_triage.py "$reports" "$PWD" "$PWD/build/tsan" || rc=1
   return "$rc"
 }
 

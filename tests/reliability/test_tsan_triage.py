@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Unit tests of tests/reliability/tsan_triage.py on synthetic ThreadSanitizer reports."""
 import pathlib
+import re
 import sys
 import tempfile
 import unittest
@@ -62,12 +63,42 @@ BETWEEN_GRPC_THREADS_ONE_STARTED_FROM_GAIA = race(
     frame(0, "gaia::StreamCore::Done()", ROOT + "server/animate_stream.cc:298"),
     frame(0, "gaia::AvatarServiceImpl::Animate(grpc::CallbackServerContext*)", ROOT + "server/avatar_service.cc:227"),
     GRPC_THREAD.format(n=7) + GRPC_THREAD_FROM_GAIA)
+INSIDE_GRPC_COPY = ("    #0 memcpy ../../../../src/libsanitizer/x.inc:827 (libtsan.so.2+0x5dda6)\n"
+                    "    #1 grpc_slice_copy <null> (libgrpc.so.29+0x4d35d8)")
 INSIDE_GRPC = race(
     "    #0 memcpy ../../../../src/libsanitizer/x.inc:827 (libtsan.so.2+0x5dda6)\n"
     "    #1 grpc_slice_copy <null> (libgrpc.so.29+0x4d35d8)",
     "    #0 recvmsg ../../../../src/libsanitizer/x.inc:3062 (libtsan.so.2+0x589fe)\n"
     "    #1 <null> <null> (libgrpc.so.29+0x420f1f)",
     GRPC_THREAD.format(n=7) + GRPC_THREAD.format(n=16))
+# gRPC sending bytes (sendmsg in tcp_send on one of its threads) that gaia's code wrote afterwards.
+SENDMSG = ("    #0 sendmsg ../../../../src/libsanitizer/x.inc:3147 (libtsan.so.2+0x5b1f2)\n"
+           "    #1 tcp_send(int, msghdr const*, int*, int) <null> (libgrpc.so.29+0x432a51)")
+GAIA_WRITES_AFTER_HANDOFF = race(
+    "\n".join([frame(0, "memcpy", "../../../../src/libsanitizer/x.inc:827"),
+               frame(1, "gaia::StreamCore::Push()", ROOT + "server/animate_stream.cc:240")]),
+    SENDMSG, EXECUTOR + GRPC_THREAD.format(n=16))
+# The same race on memory gaia allocated (the write itself in libprotobuf).
+GAIA_BUFFER_SENT = race(
+    "    #0 memcpy ../../../../src/libsanitizer/x.inc:827 (libtsan.so.2+0x5dda6)\n"
+    "    #1 google::protobuf::io::EpsCopyOutputStream::Flush(unsigned char*) <null> (libprotobuf.so.32+0x1)",
+    SENDMSG + "\n  Location is heap block of size 4467 at 0x7b84 allocated by thread T7:\n" +
+    "\n".join([frame(0, "operator new[](unsigned long)", "../../../../src/libsanitizer/x.cpp:89"),
+               frame(1, "gaia::StreamCore::Push()", ROOT + "server/animate_stream.cc:238")]),
+    EXECUTOR + GRPC_THREAD.format(n=16))
+# What gRPC really sends: a slice its serializer allocated, filled by protobuf before the hand-off.
+SERIALIZED_SLICE_SENT = race(
+    "    #0 memcpy ../../../../src/libsanitizer/x.inc:827 (libtsan.so.2+0x5dda6)\n"
+    "    #1 google::protobuf::io::EpsCopyOutputStream::Flush(unsigned char*) <null> (libprotobuf.so.32+0x1)\n" +
+    frame(2, "grpc::SerializationTraits<gaia::v1::AnimateResponse, void>::Serialize()",
+          "/usr/include/grpcpp/impl/codegen/proto_utils.h:54") + "\n" +
+    frame(3, "gaia::StreamCore::TryWrite()", ROOT + "server/animate_stream.cc:260"),
+    SENDMSG + "\n  Location is heap block of size 4467 at 0x7b84 allocated by thread T7:\n" +
+    "    #0 operator new[](unsigned long) ../../../../src/libsanitizer/x.cpp:89 (libtsan.so.2+0x8)\n"
+    "    #1 grpc_slice_malloc_large <null> (libgrpc.so.29+0x4d3e0c)",
+    EXECUTOR + GRPC_THREAD.format(n=16))
+# MISSING_LOCK as a ccache-built tree records it: paths relative to the build directory.
+MISSING_LOCK_RELATIVE = MISSING_LOCK.replace(ROOT + "server/", "../../server/")
 LOCK_ORDER = f"""WARNING: ThreadSanitizer: lock-order-inversion (potential deadlock) (pid=1)
   Cycle in lock order graph: M0 => M1 => M0
   Mutex M1 acquired here while holding mutex M0 in thread T7:
@@ -75,6 +106,26 @@ LOCK_ORDER = f"""WARNING: ThreadSanitizer: lock-order-inversion (potential deadl
 {frame(1, "gaia::IdentityCache::Get()", ROOT + "server/identity_cache.cc:50")}
 SUMMARY: ThreadSanitizer: lock-order-inversion
 """
+
+
+SUPPRESSIONS = pathlib.Path(__file__).resolve().parent / "tsan.supp"
+
+
+def suppressed(report, patterns):
+    """Whether TSan would drop `report` for one of the `race:` templates: a template matches a
+    frame's function, file or module anywhere (`*` any run, `^`/`$` anchor), in any stack."""
+    for template in patterns:
+        regex = "" if template.startswith("^") else ".*"
+        regex += ".*".join(re.escape(part) for part in template.strip("^$").split("*"))
+        regex += "$" if template.endswith("$") else ""
+        for _, frames in tsan_triage.stacks(report):
+            if any(re.match(regex, f[k]) for f in frames for k in ("function", "file", "module")):
+                return True
+    return False
+
+
+def supp_patterns():
+    return [line[len("race:"):] for line in SUPPRESSIONS.read_text().splitlines() if line.startswith("race:")]
 
 
 class TriageTest(unittest.TestCase):
@@ -89,6 +140,27 @@ class TriageTest(unittest.TestCase):
         self.assertFalse(self.judge(BETWEEN_GRPC_THREADS))
         self.assertFalse(self.judge(BETWEEN_GRPC_THREADS_ONE_STARTED_FROM_GAIA))
         self.assertFalse(self.judge(INSIDE_GRPC))
+
+    def test_grpc_sending_or_copying_a_buffer_gaia_wrote_or_allocated_is_a_finding(self):
+        self.assertTrue(self.judge(GAIA_WRITES_AFTER_HANDOFF))
+        self.assertTrue(self.judge(GAIA_BUFFER_SENT))
+        self.assertTrue(self.judge(GAIA_WRITES_AFTER_HANDOFF.replace(SENDMSG, INSIDE_GRPC_COPY)))
+
+    def test_grpc_sending_what_its_serializer_wrote_is_not(self):
+        self.assertFalse(self.judge(SERIALIZED_SLICE_SENT))
+
+    def test_suppressions_hide_no_finding_but_grpcs_own_buffers(self):
+        for report in (GAIA_WRITES_AFTER_HANDOFF, GAIA_BUFFER_SENT, MISSING_LOCK):
+            self.assertFalse(suppressed(report, supp_patterns()))
+        self.assertTrue(suppressed(SERIALIZED_SLICE_SENT, supp_patterns()))
+        # The lines they replace hid the first two.
+        self.assertTrue(suppressed(GAIA_WRITES_AFTER_HANDOFF, ["tcp_send"]))
+        self.assertTrue(suppressed(GAIA_BUFFER_SENT, ["tcp_send"]))
+
+    def test_paths_relative_to_the_build_directory_are_gaias(self):
+        self.assertTrue(tsan_triage.judge(MISSING_LOCK_RELATIVE, ROOT, ROOT + "build/tsan")[0])
+        self.assertTrue(tsan_triage.judge(MISSING_LOCK_RELATIVE, ROOT)[0], "build/tsan is the default")
+        self.assertFalse(tsan_triage.judge(MISSING_LOCK_RELATIVE, ROOT, "/elsewhere/build")[0])
 
     def test_other_kinds_with_gaia_frames_are_findings(self):
         self.assertTrue(self.judge(LOCK_ORDER))

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Judges ThreadSanitizer reports of the TSan gaia-server (tests/reliability/run.sh tsan).
 
-    tsan_triage.py REPORT_DIR REPO_ROOT
+    tsan_triage.py REPORT_DIR REPO_ROOT [BUILD_DIR]
 
 Debian's gRPC is not instrumented: TSan sees its threads only through the interceptors it calls
 (memcpy, malloc, recvmsg, ...) and not the synchronisation inside it, so every hand-off through
@@ -14,13 +14,21 @@ REPO_ROOT, outside its build/ tree of generated code) and at least one of the tw
 gaia's (main, or created from gaia's code: the executor, thread pools): that is the shape of a
 missing lock between gaia's own threads and its callbacks, whose locks TSan does see. Any other
 kind of report (lock-order inversion, use after free, thread leak, ...) is a finding when any
-frame is gaia's. Everything else is counted, grouped by the owning frames, and summarised.
-Not covered: a race between two gRPC threads both running gaia callbacks (gRPC serialises a
-reactor's callbacks, through the synchronisation TSan cannot see).
+frame is gaia's. A data race in which gRPC's socket I/O reads bytes it was handed (sendmsg in
+tcp_send, memcpy in grpc_slice_copy) is a FINDING when the other access is gaia's hand-written
+code or gaia's hand-written code allocated the memory: gaia kept writing a buffer after handing it
+to gRPC (tsan.supp no longer hides these; the bytes gRPC sends are otherwise in slices it
+allocated and protobuf filled). Everything else is counted, grouped by the owning frames, and
+summarised. Not covered: a race between two gRPC threads both running gaia callbacks (gRPC
+serialises a reactor's callbacks, through the synchronisation TSan cannot see).
+
+Source paths a compiler recorded relative (ccache's base_dir rewrites them so) are taken relative
+to BUILD_DIR (default REPO_ROOT/build/tsan, the tsan preset's).
 
 Exit status: 0 without findings, 1 with (each printed in full), 2 on bad usage.
 """
 import collections
+import os
 import pathlib
 import re
 import sys
@@ -28,11 +36,21 @@ import sys
 FRAME = re.compile(r"^\s+#\d+ (?P<function>.*?) (?P<file>\S+) \((?P<module>[^)]*)\)$")
 ACCESS = re.compile(r"^  (Previous )?(atomic |Atomic )?(read|write|Read|Write) of size \d+ at \S+ by (?P<thread>main thread|thread T\d+)")
 THREAD = re.compile(r"^  Thread (?P<thread>T\d+) .*created by")
+LOCATION = re.compile(r"^  Location is heap block")
+# gRPC reading bytes it was handed: sending them on a socket, copying them between slices.
+GRPC_IO = ("tcp_send", "grpc_slice_copy")
 PASS_THROUGH = ("/usr/include/c++/", "/usr/include/x86_64-linux-gnu/c++/", "/usr/include/absl/", "libsanitizer/",
                 "libtsan.so")
 
 
-def stacks(report):
+def absolute(file, build_dir):
+    """`file` (path:line) made absolute against `build_dir` if the compiler recorded it relative."""
+    if file.startswith("/") or file.startswith("<") or build_dir is None:
+        return file
+    return os.path.normpath(os.path.join(build_dir, file))
+
+
+def stacks(report, build_dir=None):
     """[(header line, [frames])] for each stack of one report."""
     result, current, header = [], None, ""
     for line in report.splitlines():
@@ -41,7 +59,9 @@ def stacks(report):
             if current is None:
                 current = []
                 result.append((header, current))
-            current.append(frame.groupdict())
+            f = frame.groupdict()
+            f["file"] = absolute(f["file"], build_dir)
+            current.append(f)
         else:
             current = None
             header = line
@@ -66,11 +86,26 @@ def hand_written(frame, root):
     return in_repo(frame, root) and not frame["file"].startswith(root + "build/")
 
 
-def judge(report, root):
+def grpc_io(frames):
+    return any(re.sub(r"\(.*", "", f["function"]) in GRPC_IO for f in frames)
+
+
+def gaia_buffer_in_grpc_io(all_stacks, root):
+    """Whether gRPC's socket I/O raced with a write by gaia's code, or on memory gaia allocated."""
+    accesses = [frames for h, frames in all_stacks if ACCESS.match(h)]
+    io = [grpc_io(frames) for frames in accesses]
+    if len(accesses) != 2 or io.count(True) != 1:
+        return False
+    other = accesses[io.index(False)]
+    allocations = [frames for h, frames in all_stacks if LOCATION.match(h)]
+    return hand_written(owner(other), root) or any(hand_written(owner(a), root) for a in allocations)
+
+
+def judge(report, root, build_dir=None):
     """(is_finding, group name) for one report."""
     kind = re.search(r"WARNING: ThreadSanitizer: (.*?) \(pid", report)
     kind = kind.group(1) if kind else "unknown"
-    all_stacks = stacks(report)
+    all_stacks = stacks(report, build_dir if build_dir is not None else root + "build/tsan")
     if not kind.startswith("data race"):
         return any(hand_written(f, root) for _, frames in all_stacks for f in frames), kind
     # A thread is gaia's when gaia's code started it (the executor, pools): the first frame past
@@ -81,23 +116,24 @@ def judge(report, root):
         for h, frames in all_stacks if THREAD.match(h) and in_repo(owner(frames), root)}
     accesses = [(ACCESS.match(h).group("thread"), owner(frames)) for h, frames in all_stacks if ACCESS.match(h)]
     hit = (len(accesses) == 2 and all(hand_written(o, root) for _, o in accesses) and
-           any(t in gaia_threads for t, _ in accesses))
+           any(t in gaia_threads for t, _ in accesses)) or gaia_buffer_in_grpc_io(all_stacks, root)
     names = sorted({(o["function"] if o["function"] != "<null>" else o["module"].split("+")[0])
                     for _, o in accesses if o})
     return hit, "data race: " + " / ".join(names)
 
 
 def main(argv):
-    if len(argv) != 3:
+    if len(argv) not in (3, 4):
         print(__doc__, file=sys.stderr)
         return 2
     report_dir, root = pathlib.Path(argv[1]), str(pathlib.Path(argv[2]).resolve()) + "/"
+    build_dir = str(pathlib.Path(argv[3]).resolve()) if len(argv) == 4 else None
     findings, internal = [], collections.Counter()
     for path in sorted(report_dir.glob("*")):
         for report in path.read_text(errors="replace").split("==================\n"):
             if "WARNING: ThreadSanitizer" not in report:
                 continue
-            hit, group = judge(report, root)
+            hit, group = judge(report, root, build_dir)
             if hit:
                 findings.append((path.name, report))
             else:
