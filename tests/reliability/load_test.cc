@@ -1,12 +1,14 @@
 // Load: kStreams LOSSLESS JPEG streams (96², 3 identities) held open together on one gaia-server
-// for GAIA_LOAD_SECONDS (default 120) while its resident memory is sampled every 2 s. The streams
-// are unpaced and closed-loop: each keeps kInFlight frames sent but not yet received, so it always
-// has a frame waiting and its rate is whatever the server's scheduling gives it (not a pace the
-// client sets, and no backlog piles up in the transport). Every frame must be delivered, in
-// order, none dropped; the streams must share the executor fairly (frames received while all were
-// running: the fewest at least kMinFairShare of the most; the executor is round-robin); and memory
-// must stop growing once warm: no sample of the last third more than kMaxLateGrowthKib above the
-// sample that starts it. The figures go to the test's output (docs/RELIABILITY.md records them).
+// for GAIA_LOAD_SECONDS (default 120) once all are up, while its resident memory is sampled every
+// 2 s. The streams are unpaced and closed-loop: each keeps kInFlight frames sent but not yet
+// received, so it always has a frame waiting and its rate is whatever the server's scheduling
+// gives it (not a pace the client sets, and no backlog piles up in the transport). Every frame
+// must be delivered, none dropped; the streams must share the executor fairly (frames received
+// while all were running: the fewest at least kMinFairShare of the most; the executor is
+// round-robin); and memory must stop growing once warm: no sample of the last third more than
+// kMaxLateGrowthKib above the sample that starts it. Neither bound is asserted for a
+// sanitizer-built server (tests/reliability/run.sh asan and tsan run this test against one). The
+// figures go to the test's output (docs/RELIABILITY.md records them).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -39,6 +41,22 @@ int LoadSeconds() {
   return seconds ? std::atoi(seconds) : 120;
 }
 
+// When the streams stop writing: GAIA_LOAD_SECONDS after every stream has its first frame (a
+// sanitizer-built server takes tens of seconds to set six streams up); until then, a liveness
+// bound for a server that never gets there.
+class StopTime {
+ public:
+  StopTime() : at_((Clock::now() + std::chrono::minutes(10)).time_since_epoch().count()) {}
+  Clock::time_point get() const { return Clock::time_point(Clock::duration(at_.load())); }
+  void StreamUp() {
+    if (++up_ == kStreams) at_ = (Clock::now() + std::chrono::seconds(LoadSeconds())).time_since_epoch().count();
+  }
+
+ private:
+  std::atomic<Clock::rep> at_;
+  std::atomic<int> up_ = 0;
+};
+
 // One closed-loop stream: the writer waits while kInFlight frames are unanswered.
 struct ClosedLoop {
   std::mutex mu;
@@ -46,10 +64,10 @@ struct ClosedLoop {
   int64_t received = 0;
   std::vector<Clock::time_point> arrivals;
 
-  bool MaySend(int64_t written, Clock::time_point stop) {
+  bool MaySend(int64_t written, const StopTime& stop) {
     std::unique_lock lock(mu);
-    answered.wait_until(lock, stop, [&] { return written - received < kInFlight; });
-    return Clock::now() < stop;
+    answered.wait_until(lock, stop.get(), [&] { return written - received < kInFlight; });
+    return Clock::now() < stop.get();
   }
   void Received(int64_t frames) {
     std::lock_guard lock(mu);
@@ -66,18 +84,21 @@ TEST(Load, StreamsHeldForMinutesKeepRssBoundedAndShareFairly) {
   for (int i = 0; i < 3; ++i) ids.push_back(CreateIdentity(*server->Stub(), 100 + i));
   std::vector<ClosedLoop> loops(kStreams);
   std::vector<StreamOutcome> outcomes(kStreams);
-  const Clock::time_point stop = Clock::now() + std::chrono::seconds(LoadSeconds());
+  StopTime stop;
   std::vector<std::thread> streams;
   for (int s = 0; s < kStreams; ++s) {
     streams.emplace_back([&, s] {
       auto stub = server->Stub();  // a channel per stream, as separate clients have
       outcomes[s] = StreamWhile(
           *stub, ids[s % ids.size()], 96, [&](int64_t written) { return loops[s].MaySend(written, stop); }, true,
-          [&](int64_t frames) { loops[s].Received(frames); });
+          [&](int64_t frames) {
+            if (frames == 1) stop.StreamUp();
+            loops[s].Received(frames);
+          });
     });
   }
   std::vector<int64_t> rss;
-  while (Clock::now() < stop) {
+  while (Clock::now() < stop.get()) {
     rss.push_back(RssKib(server->pid()));
     std::this_thread::sleep_for(std::chrono::seconds(2));
   }
@@ -108,8 +129,6 @@ TEST(Load, StreamsHeldForMinutesKeepRssBoundedAndShareFairly) {
   const double share = most > 0 ? static_cast<double>(fewest) / static_cast<double>(most) : 0;
   std::printf("fair share: fewest/most frames while all %d streams ran (%.1f s) = %.3f\n", kStreams,
               std::chrono::duration<double>(to - from).count(), share);
-  EXPECT_GE(share, kMinFairShare) << "unfair sharing: " << fewest << " vs " << most << " frames";
-
   ASSERT_GE(rss.size(), 6u) << "too few RSS samples";
   const size_t third = rss.size() - rss.size() / 3;
   const int64_t base = rss[third];
@@ -120,9 +139,12 @@ TEST(Load, StreamsHeldForMinutesKeepRssBoundedAndShareFairly) {
   std::printf("\n");
   EXPECT_GT(base, 0);
   if (RunsUnderSanitizer(server->pid())) {
-    std::printf("sanitizer runtime in the server: its RSS is not bounded here\n");
+    // Shadow memory, ASan's quarantine and TSan's reports (each costs the server ~0.1 s) make a
+    // sanitizer-built server's memory and speed no measure of the release one.
+    std::printf("sanitizer runtime in the server: its RSS and sharing are not bounded here\n");
     return;
   }
+  EXPECT_GE(share, kMinFairShare) << "unfair sharing: " << fewest << " vs " << most << " frames";
   EXPECT_LE(late - base, kMaxLateGrowthKib) << "resident memory kept growing under steady load";
 }
 
