@@ -44,8 +44,9 @@ TEST(IdentityId, IsPinned) {
   EXPECT_EQ(IdentityId(std::string(64, 'a'), spec), "0a5e18b0c57ca8036d38d74ff9a6e9876be3cc697184c13f842e3e22874277a6");
   // What a release gaia-server answers CreateIdentity{seed: 3, shape: [0.5, -0.25]} with, for the
   // embedded procedural head at the default --uv-resolution 256. The head's floats depend on FMA
-  // contraction, which gcc does from -O2 on: the -O1 sanitizer builds compute other bits (the
-  // fingerprint is 79e381e9… there, so every id differs), and the pin holds for release (NDEBUG).
+  // contraction, which gcc does at the release -O3 and not at the sanitizer builds' -O1: those
+  // compute other bits (fingerprint 79e381e9…, as -O3 -ffp-contract=off does), so every id
+  // differs there, and the pin holds for release (NDEBUG) builds.
   const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
 #ifdef NDEBUG
   EXPECT_EQ(fp, "31339109d44738f3e0358ab1e1f86a53bda7970230fbce6e52a0a17aeac98904");
