@@ -30,10 +30,12 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kStreams = 6;
 constexpr int64_t kInFlight = 3;
-// Round-robin gives every ready stream one frame per turn: the counts differ by a frame or two.
-// One stream served twice per turn would give 0.5.
+// Round-robin gives every ready stream one frame per turn: measured 0.997–0.999 here (0.98 on a
+// TSan server). A stream served twice per turn would be at 0.5; a stream with more work put back
+// at the front of the executor's queue gave 0.15.
 constexpr double kMinFairShare = 0.9;
-// A leak of 1 KB per frame adds tens of MiB over the last third at these frame rates.
+// ~230 frames/s here: a leak of 1 KB per frame adds ~9 MiB over the last third of 120 s (+4.7 MiB
+// measured in a 60 s run); warm RSS moved by at most 32 KiB.
 constexpr int64_t kMaxLateGrowthKib = 2 * 1024;
 
 int LoadSeconds() {

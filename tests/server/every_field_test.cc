@@ -1,10 +1,11 @@
 // Every field of gaia.v1's FlameFrame, OutputConfig, Camera and StreamConfig, end to end: frames
-// with distinct non-zero values in all of them go through the real gaia-server, and what comes
-// back is compared with the in-process pipeline fed the same numbers directly (not through
-// server/proto_convert): Gaussian buffers bit for bit (GAUSSIANS_F32), PNG frames pixel for pixel,
-// GAUSSIANS_F16 within half precision of GAUSSIANS_F32 in every field of the decoded buffer, and
-// sequence, time code, size and the accepted config echoed. The values are checked to matter:
-// zeroing any one pose or expression field changes the Gaussians.
+// with distinct non-zero values in all of them go through the real gaia-server (Animate, and
+// Render for the frames that carry a camera), and what comes back is compared with the
+// in-process pipeline fed the same numbers directly (not through server/proto_convert): Gaussian
+// buffers bit for bit (GAUSSIANS_F32), PNG frames pixel for pixel, GAUSSIANS_F16 within half
+// precision of GAUSSIANS_F32 in every field of the decoded buffer, and sequence, time code, size
+// and the accepted config echoed. The values are checked to matter: zeroing any one pose or
+// expression field changes the Gaussians.
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -262,6 +263,35 @@ TEST_F(ServerEveryField, PngMatchesTheInProcessRendererPixelForPixel) {
     const client::Rgb8Image want = expected_->Image(frames_[i].params, cameras_[i], kBackground);
     EXPECT_GE(CoveredFraction(want, kBackground), 0.15) << "the test camera misses the head";
     EXPECT_EQ(ImageDifference(*got, want), "equal");
+  }
+}
+
+// The unary Render of the frames that carry a camera (pinhole, orbit), every field set.
+TEST_F(ServerEveryField, RenderMatchesTheInProcessPipelineToo) {
+  for (size_t i : {1u, 3u}) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    v1::RenderRequest request;
+    request.set_identity_id(id_);
+    *request.mutable_frame() = frames_[i].proto;
+    *request.mutable_output() = Config(v1::PNG).output();
+    const v1::RenderResponse png = Render(*stub_, request);
+    EXPECT_EQ(png.frame().sequence(), frames_[i].proto.sequence());
+    EXPECT_EQ(png.frame().time_code(), frames_[i].proto.time_code());
+    auto got = client::DecodeImage(png.frame().payload(), "frame.png");
+    ASSERT_TRUE(got.ok()) << got.status();
+    EXPECT_EQ(ImageDifference(*got, expected_->Image(frames_[i].params, cameras_[i], kBackground)), "equal");
+
+    request.mutable_output()->set_format(v1::GAUSSIANS_F32);
+    const v1::RenderResponse gaussians = Render(*stub_, request);
+    auto part = DecodeGaussianStatic(gaussians.gaussian_static().payload());
+    ASSERT_TRUE(part.ok()) << part.status();
+    ASSERT_TRUE(ApplyGaussianDynamic(gaussians.frame().payload(), part->dynamic_index, part->cloud).ok());
+    const GaussianCloud& want = expected_->Gaussians(frames_[i].params);
+    EXPECT_EQ(Difference(part->cloud.positions, want.positions), "equal") << "positions";
+    EXPECT_EQ(Difference(part->cloud.rotations, want.rotations), "equal") << "rotations";
+    EXPECT_EQ(Difference(part->cloud.scales, want.scales), "equal") << "scales";
+    EXPECT_EQ(Difference(part->cloud.opacities, want.opacities), "equal") << "opacities";
+    EXPECT_EQ(Difference(part->cloud.sh, want.sh), "equal") << "sh";
   }
 }
 
