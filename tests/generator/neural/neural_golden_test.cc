@@ -35,7 +35,7 @@
 #include <string>
 #include <vector>
 
-#include "core/avatar/attribute_maps.h"
+#include "core/attributes/attribute_maps.h"
 #include "core/generator/neural/condition_maps.h"
 #include "core/generator/neural/conv_onednn.h"
 #include "core/generator/neural/neural_generator.h"
