@@ -6,9 +6,11 @@
 #include <memory>
 
 #include "core/avatar/avatar.h"
+#include "core/avatar/compose.h"
 #include "core/uv/avatar_rig.h"
 #include "core/avatar/identity.h"
 #include "core/generator/procedural_generator.h"
+#include "core/head/lbs.h"
 #include "core/util/rng.h"
 #include "gtest/gtest.h"
 #include "tests/uv/uv_test_support.h"
@@ -72,6 +74,27 @@ inline FlameParams RandomFrame(SplitMix64& rng, const HeadModel& head) {
   f.eyes_pose = {u(0.3), u(0.4), 0, u(0.3), u(0.4), 0};
   f.translation = {u(0.05), u(0.05), u(0.05)};
   return f;
+}
+
+// A random frame of p's identity (its own β) posed by LBS (Eq. 2–3), its δA, and the maps
+// composed by Eq. 6: what the lift and skin units start from.
+struct ComposedFrame {
+  explicit ComposedFrame(const TestPipeline& p) : delta(p.rig->map_resolution()), composed(*p.rig) {}
+  FlameParams frame;
+  PosedHead posed;
+  AttributeMaps delta;
+  ComposedMaps composed;
+};
+
+inline ComposedFrame ComposeRandomFrame(const TestPipeline& p, uint64_t seed) {
+  ComposedFrame c(p);
+  SplitMix64 rng(seed);
+  c.frame = RandomFrame(rng, *p.rig->head);
+  c.frame.shape = p.identity->generated->beta;
+  LbsEngine(*p.rig->head).Pose(c.frame, c.posed);
+  c.delta = RunExpressionBranch(p, c.frame, c.posed);
+  ComposeMaps(p.identity->generated->maps, c.delta, *p.rig, p.pool.get(), c.composed);
+  return c;
 }
 
 }  // namespace gaia

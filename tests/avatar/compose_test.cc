@@ -12,16 +12,10 @@ namespace {
 
 TEST(Compose, MaskTexelsEqualTheReferenceMapsBitForBit) {
   const TestPipeline p = MakePipeline(ProceduralHeadShared(), 64, 5);
-  SplitMix64 rng(3);
-  FlameParams frame = RandomFrame(rng, *p.rig->head);
-  frame.shape = p.identity->generated->beta;
-  LbsEngine lbs(*p.rig->head);
-  PosedHead posed;
-  lbs.Pose(frame, posed);
-  const AttributeMaps delta = RunExpressionBranch(p, frame, posed);
+  const ComposedFrame c = ComposeRandomFrame(p, 3);
+  const AttributeMaps& delta = c.delta;
   const AttributeMaps& mean = p.identity->generated->maps;
-  ComposedMaps composed(*p.rig);
-  ComposeMaps(mean, delta, *p.rig, p.pool.get(), composed);
+  const ComposedMaps& composed = c.composed;
   const AttributeMaps want = ComposeMapsReference(mean, delta, p.rig->masks);
 
   ASSERT_FALSE(p.rig->mask_texels.empty());

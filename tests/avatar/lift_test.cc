@@ -13,16 +13,11 @@ namespace {
 
 TEST(Lift, TemplateGaussiansMatchTheReference) {
   const TestPipeline p = MakePipeline(ProceduralHeadShared(), 64, 6);
-  SplitMix64 rng(4);
-  FlameParams frame = RandomFrame(rng, *p.rig->head);
-  frame.shape = p.identity->generated->beta;
-  LbsEngine lbs(*p.rig->head);
-  PosedHead posed;
-  lbs.Pose(frame, posed);
-  const AttributeMaps delta = RunExpressionBranch(p, frame, posed);
+  const ComposedFrame c = ComposeRandomFrame(p, 4);
+  const AttributeMaps& delta = c.delta;
   const AttributeMaps& mean = p.identity->generated->maps;
-  ComposedMaps composed(*p.rig);
-  ComposeMaps(mean, delta, *p.rig, p.pool.get(), composed);
+  const ComposedMaps& composed = c.composed;
+  const PosedHead& posed = c.posed;
   TemplateGaussians templ(*p.identity, *p.rig);
   GaussianCloud cloud(p.rig->size(), 1);  // as the avatar starts it: the identity's s, o, SH
   cloud.scales = p.identity->lifted.scales;

@@ -13,15 +13,11 @@ namespace {
 TEST(Skin, MatchesTheReferenceOnTheSameTemplate) {
   for (const auto& head : {ProceduralHeadShared(), SyntheticFlameHead()}) {
     const TestPipeline p = MakePipeline(head, 48, 8);
-    SplitMix64 rng(6);
-    FlameParams frame = RandomFrame(rng, *head);
-    frame.shape = p.identity->generated->beta;
-    LbsEngine lbs(*head);
-    PosedHead posed;
-    lbs.Pose(frame, posed);
+    const ComposedFrame c = ComposeRandomFrame(p, 6);
+    const FlameParams& frame = c.frame;
+    const PosedHead& posed = c.posed;
+    const ComposedMaps& composed = c.composed;
     TemplateGaussians templ(*p.identity, *p.rig);
-    ComposedMaps composed(*p.rig);
-    ComposeMaps(p.identity->generated->maps, RunExpressionBranch(p, frame, posed), *p.rig, p.pool.get(), composed);
     GaussianCloud cloud(p.rig->size(), 1);
     cloud.scales = p.identity->lifted.scales;
     cloud.opacities = p.identity->lifted.opacities;
