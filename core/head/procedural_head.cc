@@ -8,6 +8,7 @@
 
 #include "core/head/procedural/procedural_blendshapes.h"
 #include "core/head/procedural/procedural_mesh.h"
+#include "core/head/procedural/skin_surface.h"
 
 namespace gaia {
 namespace {
@@ -17,6 +18,8 @@ using procedural::Mesh;
 using procedural::Part;
 using procedural::VertexInfo;
 
+constexpr double kTorsoTopY = -0.165;  // the "torso" region: below the base of the neck
+
 constexpr std::array<std::string_view, kProceduralNumSemanticExpr> kExprNames = {
     "mouth_open", "smile", "frown", "brow_raise", "brow_furrow", "pucker", "cheek_puff",
     "mouth_left", "mouth_right", "nose_wrinkle", "lip_press", "squint", "mouth_stretch",
@@ -24,7 +27,12 @@ constexpr std::array<std::string_view, kProceduralNumSemanticExpr> kExprNames = 
 constexpr std::array<std::string_view, kProceduralNumSemanticShape> kShapeNames = {
     "head_width", "head_length", "head_height", "jaw_width", "nose_length", "nose_width",
     "eye_spacing", "chin", "cheekbones", "lip_fullness", "forehead", "ear_size", "brow_ridge",
-    "face_length"};
+    "face_length", "nose_bridge", "nose_hump", "nose_tip", "nostril_flare", "eye_size", "eye_tilt",
+    "eye_depth", "lid_hooding", "mouth_width", "upper_lip_height", "upper_lip_thickness",
+    "lower_lip_thickness", "lip_protrusion", "chin_height", "chin_width", "jaw_angle",
+    "cheek_fullness", "temple_hollow", "midface_length", "occiput", "neck_width", "shoulder_width",
+    "jowls", "nasolabial_fold", "eye_bags", "brow_height", "ear_protrusion", "nose_size",
+    "adams_apple", "mouth_corner_tilt", "epicanthic_fold"};
 
 // Skin: root at the base of the neck blending to the neck joint above it, jaw below the lips;
 // parts follow their joint.
@@ -35,6 +43,7 @@ std::array<double, kNumJoints> VertexWeights(const VertexInfo& v) {
     case Part::kRightEyeball: w[kRightEyeJoint] = 1; break;
     case Part::kLeftEar:
     case Part::kRightEar:
+    case Part::kHairShell:
     case Part::kUpperTeeth: w[kNeckJoint] = 1; break;
     case Part::kLowerTeeth: w[kJawJoint] = 1; break;
     case Part::kMouthCavity:
@@ -100,24 +109,25 @@ std::map<std::string, std::vector<int>> RegionMasks(const Mesh& mesh) {
     return v.front > 0.5 && y <= upper && y >= -lower && (upper > 0.0 || lower > 0.0);
   }));
   masks["nose"] = Select(mesh, skin([](const VertexInfo& v) {
-    return v.front > 0.5 && std::abs(v.p.x()) < 0.02 && v.p.y() > -0.027 && v.p.y() < 0.042 &&
-           v.p.z() > 0.088;
+    return v.front > 0.5 && procedural::NoseHeight(v.p.x(), v.p.y()) > 0.002;
   }));
   masks["forehead"] = Select(mesh, skin([](const VertexInfo& v) {
-    return v.front > 0.5 && v.p.y() > 0.05 && v.p.y() <= 0.0721;
+    return v.front > 0.5 && v.p.y() > 0.058 && v.p.y() <= procedural::kHairlineY + 1e-4;
   }));
   masks["left_eye_region"] = Select(mesh, skin(eye_region(procedural::kEyeX)));
   masks["right_eye_region"] = Select(mesh, skin(eye_region(-procedural::kEyeX)));
   masks["scalp"] = Select(mesh, skin([](const VertexInfo& v) {  // hair: crown, sides, back
-    const double front_line = 0.066 + 0.006 * Square(v.p.x() / 0.05);
-    const double hairline = 0.035 + (front_line - 0.035) * SmoothStep(0.1, 0.6, v.front);
-    return v.p.y() > hairline || (v.p.y() > -0.06 && v.p.z() < -0.04);
+    const double front_line = 0.080 + 0.008 * Square(v.p.x() / 0.05);
+    const double hairline = 0.040 + (front_line - 0.040) * SmoothStep(0.1, 0.6, v.front);
+    return v.p.y() > hairline || (v.p.y() > -0.07 && v.p.z() < -0.045);
   }));
   masks["neck"] = Select(mesh, skin([](const VertexInfo& v) {
     return v.p.y() < procedural::kNeckY + 0.004;
   }));
+  masks["torso"] = Select(mesh, skin([](const VertexInfo& v) { return v.p.y() < kTorsoTopY; }));
+  masks["hair"] = Select(mesh, part_is(Part::kHairShell));
   masks["boundary"] = Select(mesh, skin([](const VertexInfo& v) {
-    return v.p.y() < procedural::kNeckBottomY + 1e-6;
+    return v.p.y() < procedural::kTorsoBottomY + 1e-6;
   }));
   return masks;
 }
@@ -138,6 +148,7 @@ HeadModel BuildProceduralHead() {
   procedural::BuildEyeballs(mesh);
   procedural::BuildEars(mesh);
   procedural::BuildMouth(mesh);
+  procedural::BuildHairShell(mesh);
 
   const int nv = static_cast<int>(mesh.vertices.size());
   HeadModel m;

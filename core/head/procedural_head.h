@@ -44,7 +44,8 @@ enum ProceduralExpr : int {
   kProceduralNumSemanticExpr
 };
 
-// Leading shape components β_0..β_13.
+// Leading shape components β_0..β_44 (per unit coefficient about one standard deviation of the
+// population the generator draws; docs/procedural-head.md lists each one's effect).
 enum ProceduralShape : int {
   kShapeHeadWidth = 0,
   kShapeHeadLength,
@@ -60,6 +61,37 @@ enum ProceduralShape : int {
   kShapeEarSize,
   kShapeBrowRidge,
   kShapeFaceLength,
+  kShapeNoseBridge,        // dorsum height at the eyes
+  kShapeNoseHump,          // convex (+) or concave (−) dorsum
+  kShapeNoseTip,           // tip up and back (+) or down
+  kShapeNostrilFlare,
+  kShapeEyeSize,           // almond width
+  kShapeEyeTilt,           // outer canthi up (+)
+  kShapeEyeDepth,          // deep-set (+) eyes and lids
+  kShapeLidHooding,        // skin above the upper lid lowered over it
+  kShapeMouthWidth,
+  kShapeUpperLipHeight,    // subnasale to lip line (everything below moves)
+  kShapeUpperLipThickness,
+  kShapeLowerLipThickness,
+  kShapeLipProtrusion,     // the mouth and teeth forward
+  kShapeChinHeight,
+  kShapeChinWidth,
+  kShapeJawAngle,          // gonial angles out and down: a square jaw
+  kShapeCheekFullness,
+  kShapeTempleHollow,
+  kShapeMidfaceLength,     // eyes to nose base (everything below moves)
+  kShapeOcciput,           // back of the skull out
+  kShapeNeckWidth,
+  kShapeShoulderWidth,
+  kShapeJowls,             // lower cheeks sag toward the jaw line (age)
+  kShapeNasolabialFold,    // cheek mass over the fold (age)
+  kShapeEyeBags,           // lower lid puffiness (age)
+  kShapeBrowHeight,        // soft tissue of the brows up
+  kShapeEarProtrusion,
+  kShapeNoseSize,          // the whole nose scaled about its base
+  kShapeAdamsApple,
+  kShapeMouthCornerTilt,   // lip corners up (+) at rest
+  kShapeEpicanthicFold,    // upper lid skin over the inner canthus
   kProceduralNumSemanticShape
 };
 

@@ -41,11 +41,12 @@ PaintedGaussian AppearancePainter::Paint(const TexelSample& texel) const {
     case TexelPart::kRightEyeball: return PaintEyeball(texel, 1);
     case TexelPart::kTeeth: return PaintTeeth(texel, q);
     case TexelPart::kMouthInterior: return PaintMouth(q);
+    case TexelPart::kHair: { PaintedGaussian none; none.opacity = 0.0f; return none; }
     default: break;
   }
   PaintedGaussian out = PaintSurface(texel, q);
   if (texel.part == TexelPart::kSkin) PaintBrows(texel, q, out);
-  if (texel.part == TexelPart::kSkin || texel.part == TexelPart::kScalp || texel.part == TexelPart::kNeck) {
+  if (texel.part == TexelPart::kSkin || texel.part == TexelPart::kScalp || texel.part == TexelPart::kNeck || texel.part == TexelPart::kTorso) {
     PaintHair(texel, q, out);
   }
   return out;

@@ -28,13 +28,15 @@ TexelRegions ClassifyTexels(const HeadModel& head, const UvBindings& b) {
     TexelPart part;
     std::vector<float> share;
   };
-  const std::array<Rule, 8> rules = {{
+  const std::array<Rule, 10> rules = {{
       {TexelPart::kLeftEyeball, Share(head, b, {"left_eyeball"})},
       {TexelPart::kRightEyeball, Share(head, b, {"right_eyeball"})},
       {TexelPart::kTeeth, Share(head, b, {"teeth"})},
       {TexelPart::kMouthInterior, Share(head, b, {"mouth_interior"})},
+      {TexelPart::kHair, Share(head, b, {"hair"})},
       {TexelPart::kEar, Share(head, b, {"left_ear", "right_ear"})},
       {TexelPart::kLips, Share(head, b, {"lips"})},
+      {TexelPart::kTorso, Share(head, b, {"torso"})},
       {TexelPart::kNeck, Share(head, b, {"neck"})},
       {TexelPart::kScalp, Share(head, b, {"scalp"})},
   }};
@@ -48,7 +50,7 @@ TexelRegions ClassifyTexels(const HeadModel& head, const UvBindings& b) {
       }
     }
   }
-  regions.lips_share = rules[5].share;
+  regions.lips_share = rules[6].share;
   regions.face_share = Share(head, b, {"face"});
   return regions;
 }

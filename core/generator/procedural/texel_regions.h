@@ -2,8 +2,8 @@
 //
 // TexelRegions: for every bound texel of the maps, which part of the head it paints (by the
 // head model's vertex regions, interpolated through the binding and thresholded at 0.5, with a
-// fixed priority: eyeballs, teeth, mouth interior, ears, lips, neck, scalp, skin) and the soft
-// share of the lips region (for a blended lip border).
+// fixed priority: eyeballs, teeth, mouth interior, hair (the hair shell), ears, lips, torso,
+// neck, scalp, skin) and the soft share of the lips region (for a blended lip border).
 #pragma once
 
 #include <cstdint>
@@ -15,7 +15,7 @@
 namespace gaia {
 
 enum class TexelPart : uint8_t {
-  kSkin, kScalp, kNeck, kEar, kLips, kMouthInterior, kTeeth, kLeftEyeball, kRightEyeball
+  kSkin, kScalp, kNeck, kTorso, kEar, kLips, kMouthInterior, kTeeth, kLeftEyeball, kRightEyeball, kHair
 };
 
 struct TexelRegions {

@@ -1,128 +1,14 @@
 #include "core/head/procedural/procedural_blendshapes.h"
 
 #include <array>
-#include <functional>
-#include <vector>
 #include <vector>
 
-#include "core/head/procedural/skin_surface.h"
+#include "core/head/procedural/displacement_field.h"
 #include "core/head/procedural_head.h"
 #include "core/util/rng.h"
 
 namespace gaia::procedural {
 namespace {
-
-// Gaussian displacement term: Bump(p; c, s) · ((1 − jaw)·d_upper + jaw·d_lower), optionally
-// mirrored across x = 0. The jaw weight separates the two lips at the slit.
-struct Term {
-  Vec3d c, s, d_upper, d_lower;
-  bool mirror = false;
-};
-
-Term Sym(Vec3d c, Vec3d s, Vec3d d) { return {c, s, d, d, true}; }
-Term One(Vec3d c, Vec3d s, Vec3d d) { return {c, s, d, d, false}; }
-Term Lips(Vec3d c, Vec3d s, Vec3d du, Vec3d dl) { return {c, s, du, dl, false}; }
-
-Vec3d Evaluate(const std::vector<Term>& terms, const Vec3d& p, double jaw) {
-  Vec3d d = Vec3d::Zero();
-  for (const Term& t : terms) {
-    const Vec3d dir = (1.0 - jaw) * t.d_upper + jaw * t.d_lower;
-    d += Bump(p, t.c, t.s) * dir;
-    if (t.mirror) {
-      const Vec3d mc(-t.c.x(), t.c.y(), t.c.z());
-      d += Bump(p, mc, t.s) * Vec3d(-dir.x(), dir.y(), dir.z());
-    }
-  }
-  return d;
-}
-
-const Vec3d kLipCentre(0.0, kMouthY, 0.097);
-const Vec3d kCorner(kMouthHalfWidth, kMouthY, 0.090);
-
-std::vector<Term> ExpressionTerms(int k) {
-  switch (k) {
-    case kExprMouthOpen:
-      return {Lips(kLipCentre, {0.022, 0.012, 0.02}, {0, 0.0035, -0.0005}, {0, -0.0050, -0.001})};
-    case kExprSmile:
-      return {Sym(kCorner, {0.012, 0.011, 0.025}, {0.004, 0.0055, -0.003}),
-              Sym({0.036, -0.012, 0.085}, {0.014, 0.012, 0.025}, {0.001, 0.003, 0.0025})};
-    case kExprFrown:
-      return {Sym(kCorner + Vec3d(0, -0.003, 0), {0.011, 0.012, 0.025}, {0.0005, -0.0045, 0}),
-              One({0, -0.065, 0.09}, {0.015, 0.010, 0.02}, {0, 0.0015, 0.0015})};
-    case kExprBrowRaise:
-      return {Sym({0.030, 0.050, 0.08}, {0.020, 0.012, 0.03}, {0, 0.0045, 0.0005}),
-              One({0, 0.070, 0.07}, {0.045, 0.015, 0.03}, {0, 0.002, 0})};
-    case kExprBrowFurrow:
-      return {Sym({0.014, 0.047, 0.085}, {0.010, 0.008, 0.02}, {-0.002, -0.003, 0.001})};
-    case kExprPucker:
-      return {Lips(kLipCentre, {0.018, 0.011, 0.02}, {0, -0.001, 0.006}, {0, 0.001, 0.006}),
-              Sym(kCorner, {0.008, 0.008, 0.02}, {-0.006, 0, 0.002})};
-    case kExprCheekPuff:
-      return {Sym({0.045, -0.032, 0.07}, {0.014, 0.014, 0.03}, {0.007, 0, 0.004})};
-    case kExprMouthLeft:
-      return {One(kLipCentre, {0.026, 0.014, 0.025}, {0.005, 0, 0})};
-    case kExprMouthRight:
-      return {One(kLipCentre, {0.026, 0.014, 0.025}, {-0.005, 0, 0})};
-    case kExprNoseWrinkle:
-      return {Sym({0.012, 0.0, 0.095}, {0.008, 0.012, 0.02}, {0, 0.003, 0.001}),
-              Lips(kLipCentre + Vec3d(0, 0.006, 0), {0.018, 0.006, 0.02}, {0, 0.002, 0}, {0, 0, 0}),
-              Sym({0.012, 0.045, 0.085}, {0.010, 0.008, 0.02}, {0, -0.002, 0})};
-    case kExprLipPress:
-      return {Lips(kLipCentre, {0.020, 0.006, 0.015}, {0, -0.0015, -0.001}, {0, 0.0015, -0.001})};
-    case kExprSquint:
-      return {Sym({kEyeX, 0.018, 0.08}, {0.014, 0.007, 0.02}, {0, 0.0025, 0.001})};
-    case kExprMouthStretch:
-      return {Sym(kCorner, {0.010, 0.010, 0.025}, {0.005, -0.001, -0.002})};
-    case kExprLipFunnel:
-      return {Lips(kLipCentre, {0.018, 0.010, 0.02}, {0, 0.002, 0.004}, {0, -0.002, 0.004})};
-  }
-  return {};
-}
-
-using Field = std::function<Vec3d(const Vec3d& p, double jaw)>;
-
-Field TermsField(std::vector<Term> terms) {
-  return [terms = std::move(terms)](const Vec3d& p, double jaw) { return Evaluate(terms, p, jaw); };
-}
-
-Field ShapeField(int k) {
-  switch (k) {
-    case kShapeHeadWidth: return [](const Vec3d& p, double) { return Vec3d(0.035 * p.x(), 0, 0); };
-    case kShapeHeadLength:
-      return [](const Vec3d& p, double) { return Vec3d(0, 0, 0.04 * (p.z() + 0.012)); };
-    case kShapeHeadHeight:
-      return [](const Vec3d& p, double) { return Vec3d(0, 0.05 * std::max(0.0, p.y() - 0.02), 0); };
-    case kShapeJawWidth:
-      return [](const Vec3d& p, double) {
-        return Vec3d(0.06 * p.x() * SmoothStep(-0.02, -0.08, p.y()), 0, 0);
-      };
-    case kShapeNoseLength:
-      return TermsField({One({0, -0.008, 0.105}, {0.010, 0.015, 0.015}, {0, -0.002, 0.003})});
-    case kShapeNoseWidth:
-      return [](const Vec3d& p, double) {
-        return Vec3d(0.15 * p.x() * Bump(p, {0, -0.012, 0.1}, {0.015, 0.015, 0.02}), 0, 0);
-      };
-    case kShapeEyeSpacing:
-      return TermsField({Sym({kEyeX, 0.03, 0.07}, {0.016, 0.012, 0.03}, {0.002, 0, 0})});
-    case kShapeChin:
-      return TermsField({One({0, -0.075, 0.085}, {0.018, 0.012, 0.02}, {0, -0.001, 0.004})});
-    case kShapeCheekbones:
-      return TermsField({Sym({0.047, 0.006, 0.07}, {0.013, 0.010, 0.03}, {0.002, 0, 0.002})});
-    case kShapeLipFullness:
-      return TermsField({Lips(kLipCentre, {0.020, 0.008, 0.015}, {0, 0.0007, 0.0015},
-                              {0, -0.0007, 0.0015})});
-    case kShapeForehead:
-      return TermsField({One({0, 0.075, 0.07}, {0.040, 0.020, 0.03}, {0, 0, -0.004})});
-    case kShapeEarSize: return [](const Vec3d&, double) { return Vec3d(0, 0, 0); };  // ears only
-    case kShapeBrowRidge:
-      return TermsField({Sym({0.025, 0.047, 0.085}, {0.020, 0.006, 0.02}, {0, 0, 0.002})});
-    case kShapeFaceLength:
-      return [](const Vec3d& p, double) {
-        return Vec3d(0, 0.05 * std::min(0.0, std::max(p.y(), -0.11) - 0.03), 0);
-      };
-  }
-  return [](const Vec3d&, double) { return Vec3d(0, 0, 0); };
-}
 
 // Smooth generic field: amplitude · cos(k1 π u1) · cos(k2 π u2) · direction, where u are the
 // vertex coordinates normalized over the head's bounding box and k ∈ {1, 2, 3}. The nine
@@ -132,7 +18,7 @@ using CosineTable = std::array<std::vector<float>, kNumCosines>;
 
 template <typename PointOf>
 CosineTable Cosines(int num_vertices, PointOf point_of) {
-  static const Vec3d lo(-0.11, -0.23, -0.13), extent(0.22, 0.36, 0.26);
+  static const Vec3d lo(-0.10, -0.14, -0.13), extent(0.20, 0.30, 0.26);  // the head
   CosineTable table;
   for (auto& column : table) column.resize(num_vertices);
   for (int i = 0; i < num_vertices; ++i) {
@@ -187,11 +73,21 @@ Vec3d ShapeAnchor(const Mesh& mesh, const VertexInfo& v) {
   }
 }
 
+bool IsEar(const VertexInfo& v) { return v.part == Part::kLeftEar || v.part == Part::kRightEar; }
+
+// Ears move rigidly with every field (sampled at their anchor) except their own: ear_size scales
+// an ear 12% about its anchor, ear_protrusion swings its back edge out from the head.
+Vec3d EarField(int k, const VertexInfo& v, const Vec3d& anchor) {
+  if (k == kShapeEarSize) return 0.12 * (v.p - anchor);
+  if (k == kShapeEarProtrusion) return {std::copysign(0.2 * std::max(0.0, anchor.z() - v.p.z()), anchor.x()), 0, 0};
+  return ShapeField(k)(anchor, v.jaw);
+}
+
 // Expression mask: the front of the face between the hairline and the throat; eyeballs,
 // teeth and ears are excluded (they move only with their joints).
 double ExpressionMask(const VertexInfo& v) {
   if (v.part != Part::kSkin && v.part != Part::kMouthCavity) return 0.0;
-  return v.front * SmoothStep(-0.112, -0.092, v.p.y()) * (1.0 - SmoothStep(0.065, 0.09, v.p.y()));
+  return v.front * SmoothStep(-0.105, -0.085, v.p.y()) * (1.0 - SmoothStep(0.075, 0.10, v.p.y()));
 }
 
 void SetRow(MatXfR& dirs, int row, int vertex, const Vec3d& d) {
@@ -203,20 +99,22 @@ void FillShape(const Mesh& mesh, int n_shape, MatXfR& dirs) {
   SplitMix64 rng(0x5EEDBA5Eull);
   const CosineTable cosines =
       Cosines(nv, [&](int i) { return ShapeAnchor(mesh, mesh.vertices[i]); });
-  const std::vector<float> everywhere(nv, 1.0f);
+  std::vector<float> head_only(nv);  // the smooth fields fade out down the neck
+  for (int i = 0; i < nv; ++i) {
+    head_only[i] = static_cast<float>(1.0 - SmoothStep(-0.10, -0.14, ShapeAnchor(mesh, mesh.vertices[i]).y()));
+  }
   for (int k = 0; k < n_shape; ++k) {
     const SmoothField smooth =
         RandomSmoothField(rng, 0.0012 / (1.0 + 0.02 * (k - kProceduralNumSemanticShape)));
     if (k >= kProceduralNumSemanticShape) {
-      WriteSmoothField(smooth, cosines, everywhere, dirs.row(k).data());
+      WriteSmoothField(smooth, cosines, head_only, dirs.row(k).data());
       continue;
     }
-    const Field field = ShapeField(k);
+    const DisplacementField field = ShapeField(k);
     for (int i = 0; i < nv; ++i) {
       const VertexInfo& v = mesh.vertices[i];
       const Vec3d anchor = ShapeAnchor(mesh, v);
-      const bool ear = v.part == Part::kLeftEar || v.part == Part::kRightEar;
-      SetRow(dirs, k, i, k == kShapeEarSize && ear ? Vec3d(0.12 * (v.p - anchor)) : field(anchor, v.jaw));
+      SetRow(dirs, k, i, IsEar(v) ? EarField(k, v, anchor) : field(anchor, v.jaw));
     }
   }
 }
@@ -234,10 +132,10 @@ void FillExpression(const Mesh& mesh, int n_shape, int n_expr, MatXfR& dirs) {
       WriteSmoothField(smooth, cosines, mask, dirs.row(n_shape + k).data());
       continue;
     }
-    const std::vector<Term> terms = ExpressionTerms(k);
+    const std::vector<BumpTerm> terms = ExpressionTerms(k);
     for (int i = 0; i < nv; ++i) {
       const VertexInfo& v = mesh.vertices[i];
-      if (mask[i] != 0.0f) SetRow(dirs, n_shape + k, i, mask[i] * Evaluate(terms, v.p, v.jaw));
+      if (mask[i] != 0.0f) SetRow(dirs, n_shape + k, i, mask[i] * EvaluateTerms(terms, v.p, v.jaw));
     }
   }
 }

@@ -80,7 +80,7 @@ void PlaceEye(const Mesh& mesh, int eye, int first, LandmarkEmbedding& e) {
   for (int k = 0; k < 6; ++k) {
     const double u = kU[k];
     const double x = EyeX(eye) + u * kAlmondHalfWidth;
-    const double y = k == 0 || k == 3 ? kEyeCutY : (k < 3 ? UpperMarginY(u) : LowerMarginY(u));
+    const double y = k == 0 || k == 3 ? kEyeCutY : (k < 3 ? UpperMarginY(u, eye) : LowerMarginY(u, eye));
     const SurfacePoint s = Nearest(mesh, Vec3d(x, y, LidZ(x, y, c)));
     e.face[first + k] = s.face;
     e.bary[first + k] = s.bary;
@@ -139,51 +139,58 @@ void PlaceMouth(const Mesh& mesh, LandmarkEmbedding& e) {
   }
 }
 
-// Nose 27–35: bridge from the nasion (the eye-centre line) down the dorsum to the tip (the
-// relief's apex, y −0.012), the base across the alae (centred at |x| 0.0135, y −0.017) to the
-// columella above the subnasale (y −0.026).
+// Nose 27–35: bridge from the eye-centre line down the dorsum to the tip (kNoseTipY) in thirds,
+// the base from the outer foot of each ala (below and inside its centre kAlaX, kAlaY) halfway in
+// to the columella just above the subnasale.
 void PlaceNose(const Mesh& mesh, LandmarkEmbedding& e) {
-  constexpr double kNasionY = 0.0313, kTipY = -0.012;
-  for (int k = 0; k < 4; ++k) Set(e, 27 + k, FrontHit(mesh, 0.0, kNasionY + (kTipY - kNasionY) * k / 3.0));
-  constexpr std::array<std::array<double, 2>, 5> kBase = {
-      {{-0.0125, -0.020}, {-0.0065, -0.0225}, {0.0, -0.024}, {0.0065, -0.0225}, {0.0125, -0.020}}};
-  for (int k = 0; k < 5; ++k) Set(e, 31 + k, FrontHit(mesh, kBase[k][0], kBase[k][1]));
+  const double bridge_y = mesh.eye_centre[0].y();
+  for (int k = 0; k < 4; ++k) Set(e, 27 + k, FrontHit(mesh, 0.0, bridge_y + (kNoseTipY - bridge_y) * k / 3.0));
+  const double foot_x = kAlaX - 0.001, foot_y = kAlaY - 0.002;
+  const std::array<std::array<double, 2>, 5> base = {{{-foot_x, foot_y},
+                                                      {-0.0065, 0.5 * (foot_y + kSubnasaleY) - 0.0005},
+                                                      {0.0, kSubnasaleY + 0.0008},
+                                                      {0.0065, 0.5 * (foot_y + kSubnasaleY) - 0.0005},
+                                                      {foot_x, foot_y}}};
+  for (int k = 0; k < 5; ++k) Set(e, 31 + k, FrontHit(mesh, base[k][0], base[k][1]));
 }
 
-// Brows 17–26 on the centre line of the default painter's brows at its mean arch (0.6), in the
-// head frame of the eye centres (unit = their distance): x = 0.12 + 0.83 t from the inner end
-// (t = 0) to the tail (t = 0.95, where the hairs thin out), y = 0.38 + 0.066 (1 − ((t − 0.55)/0.55)²)
-// − 0.04 t. 17 is the subject's right tail, 21 its inner end; 22 the left inner end … 26.
+// Brows 17–26 on the centre line of the default painter's brows at its mean arch and height
+// (appearance_painter.cc, BrowCentre), in the head frame of the eye centres (unit = their
+// distance): x = 0.13 + 0.8 t from the inner end (t = 0) to the tail (t = 0.95, where the hairs
+// thin out), y = 0.30 + 0.07 (1 − ((t − 0.62)/0.62)²) − 0.03 t. 17 is the subject's right tail, 21
+// its inner end; 22 the left inner end … 26.
 void PlaceBrows(const Mesh& mesh, LandmarkEmbedding& e) {
   const Vec3d origin = 0.5 * (mesh.eye_centre[0] + mesh.eye_centre[1]);
   const double unit = (mesh.eye_centre[0] - mesh.eye_centre[1]).norm();
   for (int k = 0; k < 5; ++k) {
     const double t = 0.95 * (4 - k) / 4.0;
-    const double qx = 0.12 + 0.83 * t;
-    const double qy = 0.38 + 0.066 * (1 - Square((t - 0.55) / 0.55)) - 0.04 * t;
+    const double qx = 0.13 + 0.8 * t;
+    const double qy = 0.30 + 0.07 * (1 - Square((t - 0.62) / 0.62)) - 0.03 * t;
     const double y = origin.y() + unit * qy;
     Set(e, 17 + k, FrontHit(mesh, origin.x() - unit * qx, y));
     Set(e, 26 - k, FrontHit(mesh, origin.x() + unit * qx, y));
   }
 }
 
-// Jaw line 0–16 at the heights of the mean iBUG shape scaled to this head (eye line at kEyeCutY,
-// 0.166 m per unit of that shape, whose eye centres are 0.379 apart): 0–4 and 12–16 on the
-// frontal silhouette of the cheeks (the ring's widest point, λ = ∓90°), 5–11 on the chin and jaw
-// under their frontal positions.
+// Jaw line 0–16 at the heights of the mean iBUG shape scaled to this head (its eye line at
+// kEyeCutY, its chin point 8 at the menton, 0.154 m per unit of that shape): 0–4 and 12–16 on
+// the frontal silhouette of the cheeks (the ring's widest point, λ = ∓90°), 5–11 on the chin and
+// jaw under their frontal positions.
 void PlaceJawLine(const Mesh& mesh, LandmarkEmbedding& e) {
+  constexpr double kScale = (kEyeCutY - kMentonY) / (0.0295 + 0.0920);  // of the shape's table
+  auto y_of = [](double y) { return kEyeCutY + (y - 0.0295) * kScale; };
   constexpr double kSideY[5] = {0.0280, 0.0084, -0.0114, -0.0307, -0.0486};             // 0–4
   constexpr std::array<std::array<double, 2>, 4> kChin = {
       {{-0.0460, -0.0646}, {-0.0318, -0.0780}, {-0.0158, -0.0890}, {0.0, -0.0920}}};  // 5–8
   for (int k = 0; k < 5; ++k) {
     for (int side : {-1, 1}) {
-      const Vec3d target = SkinPoint(side * kPi / 2, kSideY[k], mesh.eye_centre);
+      const Vec3d target = SkinPoint(side * kPi / 2, y_of(kSideY[k]), mesh.eye_centre);
       Set(e, side < 0 ? k : 16 - k, Nearest(mesh, target));
     }
   }
   for (int k = 0; k < 4; ++k) {
-    Set(e, 5 + k, FrontHit(mesh, kChin[k][0], kChin[k][1]));
-    if (k < 3) Set(e, 11 - k, FrontHit(mesh, -kChin[k][0], kChin[k][1]));
+    Set(e, 5 + k, FrontHit(mesh, kChin[k][0] * kScale, y_of(kChin[k][1])));
+    if (k < 3) Set(e, 11 - k, FrontHit(mesh, -kChin[k][0] * kScale, y_of(kChin[k][1])));
   }
 }
 

@@ -4,18 +4,17 @@ namespace gaia::procedural {
 
 Eigen::Vector4d IslandRect(Island island) {
   switch (island) {
-    // The scalp's map leaves the face's longitudes free below the hairline (local u in [1/3,
-    // 2/3], v < 0.8445): the ears and eyeballs are packed into that hole.
-    case Island::kFace: return {0.004, 0.300, 0.600, 0.996};
-    case Island::kScalp: return {0.604, 0.004, 0.996, 0.996};
-    case Island::kNeck: return {0.304, 0.004, 0.600, 0.296};
-    case Island::kLeftEar: return {0.738, 0.007, 0.862, 0.207};
-    case Island::kRightEar: return {0.738, 0.211, 0.862, 0.411};
-    case Island::kLeftEyeball: return {0.738, 0.415, 0.862, 0.625};
-    case Island::kRightEyeball: return {0.738, 0.629, 0.862, 0.836};
-    case Island::kMouthCavity: return {0.004, 0.152, 0.300, 0.296};
-    case Island::kUpperTeeth: return {0.004, 0.078, 0.300, 0.148};
-    case Island::kLowerTeeth: return {0.004, 0.004, 0.300, 0.074};
+    case Island::kFace: return {0.004, 0.404, 0.588, 0.996};
+    case Island::kHairShell: return {0.592, 0.404, 0.996, 0.996};
+    case Island::kScalp: return {0.004, 0.004, 0.620, 0.400};
+    case Island::kNeck: return {0.624, 0.004, 0.996, 0.400};
+    case Island::kLeftEar: return {0.725, 0.41, 0.79, 0.47};
+    case Island::kRightEar: return {0.795, 0.41, 0.86, 0.47};
+    case Island::kLeftEyeball: return {0.725, 0.48, 0.79, 0.55};
+    case Island::kRightEyeball: return {0.795, 0.48, 0.86, 0.55};
+    case Island::kMouthCavity: return {0.21, 0.01, 0.41, 0.08};
+    case Island::kUpperTeeth: return {0.21, 0.09, 0.41, 0.12};
+    case Island::kLowerTeeth: return {0.21, 0.13, 0.41, 0.16};
     case Island::kCount: break;
   }
   return {0, 0, 0, 0};

@@ -3,7 +3,8 @@
 // The neutral mesh of the procedural head before it becomes a HeadModel: vertices tagged with
 // the part they belong to and the facts the rig and blendshapes need (jaw weight, eyelid
 // closed position), triangles with per-corner UVs in named atlas islands, and the vertex sets
-// the joint regressor averages.
+// the joint regressor averages. The layout constants below place the features (metres, y up,
+// z out of the face, +x the subject's left); docs/procedural-head.md gives the proportions.
 #pragma once
 
 #include <array>
@@ -15,29 +16,43 @@
 namespace gaia::procedural {
 
 enum class Part : uint8_t {
-  kSkin, kLeftEyeball, kRightEyeball, kLeftEar, kRightEar, kMouthCavity, kUpperTeeth, kLowerTeeth
+  kSkin, kLeftEyeball, kRightEyeball, kLeftEar, kRightEar, kMouthCavity, kUpperTeeth, kLowerTeeth,
+  kHairShell
 };
 
+// kNeck holds the neck and the upper torso (shoulders, chest, back).
 enum class Island : uint8_t {
   kFace, kScalp, kNeck, kLeftEar, kRightEar, kLeftEyeball, kRightEyeball, kMouthCavity,
-  kUpperTeeth, kLowerTeeth, kCount
+  kUpperTeeth, kLowerTeeth, kHairShell, kCount
 };
 
-// Layout constants of the neutral head (metres).
+// Layout constants of the neutral head (metres). Eye centres at y 0.031, 63 mm apart; the
+// vertical proportions are those of an average adult (pupil to vertex 115 mm, to subnasale
+// 46 mm, to the lip line 67 mm, to the menton 114 mm).
 inline constexpr double kEyeX = 0.0315;         // |x| of the eyeball centres
 inline constexpr double kEyeCutY = 0.0295;      // row where the lids meet when closed
 inline constexpr double kEyeballRadius = 0.0125;
 inline constexpr double kCorneaBulge = 0.0008;
 inline constexpr double kAlmondHalfWidth = 0.0145;   // canthus to eyeball centre, in x
-inline constexpr double kUpperLidHeight = 0.0085;    // open upper margin above kEyeCutY
-inline constexpr double kLowerLidHeight = 0.0032;    // open lower margin below kEyeCutY
-inline constexpr double kMouthY = -0.040;            // lip line (the mouth slit row)
-inline constexpr double kMouthHalfWidth = 0.024;     // |x| of the lip corners
+// Open lid margins (relaxed: the upper lid covers the top ~1.5 mm of the iris, the lower lid
+// touches its bottom), the apex of each toward the nose (upper) or the temple (lower).
+inline constexpr double kUpperLidHeight = 0.0062;    // upper margin's apex above kEyeCutY
+inline constexpr double kLowerLidHeight = 0.0036;    // lower margin's lowest point below it
+inline constexpr double kNasionY = 0.040;
+inline constexpr double kNoseTipY = -0.004;          // pronasale
+inline constexpr double kSubnasaleY = -0.0155;
+inline constexpr double kAlaX = 0.0135, kAlaY = -0.0095;  // centre of each nostril wing
+inline constexpr double kMouthY = -0.036;            // lip line (the mouth slit row)
+inline constexpr double kMouthHalfWidth = 0.0245;    // |x| of the lip corners
 // Vermilion outline (the "lips" region): half-ellipses above and below the lip line.
-inline constexpr double kUpperLipHeight = 0.0085, kUpperLipHalfWidth = 0.026;
-inline constexpr double kLowerLipHeight = 0.0105, kLowerLipHalfWidth = 0.0235;
-inline constexpr double kNeckY = -0.104;             // face/scalp islands end, neck begins
-inline constexpr double kNeckBottomY = -0.22;
+inline constexpr double kUpperLipHeight = 0.0082, kUpperLipHalfWidth = 0.0265;
+inline constexpr double kLowerLipHeight = 0.0098, kLowerLipHalfWidth = 0.0240;
+inline constexpr double kChinY = -0.067;             // pogonion
+inline constexpr double kMentonY = -0.083;           // lowest point of the chin
+inline constexpr double kHairlineY = 0.085;          // face island / scalp island boundary
+inline constexpr double kNeckY = -0.098;             // face island ends, neck island begins
+inline constexpr double kShoulderY = -0.235;         // shoulder line (acromion level)
+inline constexpr double kTorsoBottomY = -0.34;       // the open lower ring of the torso
 
 struct VertexInfo {
   Part part = Part::kSkin;
@@ -83,6 +98,7 @@ void BuildSkin(Mesh& mesh);        // first: defines eye centres, the mouth rim,
 void BuildEyeballs(Mesh& mesh);
 void BuildEars(Mesh& mesh);
 void BuildMouth(Mesh& mesh);       // cavity behind the rim, upper and lower teeth
+void BuildHairShell(Mesh& mesh);   // the surface hair Gaussians are bound to (procedural_hair_shell.cc)
 // The 68 iBUG landmarks on the finished mesh (procedural_landmarks.cc, docs/procedural-head.md).
 LandmarkEmbedding BuildLandmarks(const Mesh& mesh);
 

@@ -164,32 +164,33 @@ void BuildCavity(Mesh& mesh) {
   }
 }
 
-// Teeth: a horseshoe ribbon with a box cross-section (outer, bottom/top edge, inner) over
-// arch angles ±72°, capped at both ends.
+// Teeth: a ribbon along the dental arch (half-ellipse, 19 mm wide and 24 mm deep per side for
+// the upper teeth) with a box cross-section (outer, bottom/top edge, inner) over arch angles
+// ±80°, capped at both ends.
 void BuildTeeth(Mesh& mesh, bool upper, double front_z) {
   constexpr int kSamples = 17;
-  constexpr double kThickness = 0.006, kArchSpan = 72.0 * kPi / 180.0;
-  const double radius = upper ? 0.0235 : 0.0220;
-  const double top = upper ? kMouthY + 0.008 : kMouthY - 0.0025;
-  const double bottom = upper ? kMouthY - 0.0017 : kMouthY - 0.011;
+  constexpr double kThickness = 0.006, kArchSpan = 80.0 * kPi / 180.0;
+  const double half_width = upper ? 0.0195 : 0.0182, depth = upper ? 0.024 : 0.0225;
+  const double top = upper ? kMouthY + 0.008 : kMouthY - 0.0030;
+  const double bottom = upper ? kMouthY - 0.0020 : kMouthY - 0.0115;
   const double fz = upper ? front_z : front_z - 0.0015;
-  const Vec3d centre(0, 0.5 * (top + bottom), fz - radius);
+  const Vec3d centre(0, 0.5 * (top + bottom), fz - depth);
   (upper ? mesh.upper_teeth_centre : mesh.lower_teeth_centre) = centre;
   const Part part = upper ? Part::kUpperTeeth : Part::kLowerTeeth;
   const Island island = upper ? Island::kUpperTeeth : Island::kLowerTeeth;
-  // Cross-section corners: outer-top, outer-bottom, inner-bottom, inner-top.
+  // Cross-section corners: outer-top, outer-bottom, inner-bottom, inner-top (inset: 0 or 1).
   std::vector<std::array<int, 4>> section(kSamples);
   std::vector<std::array<int, 5>> section_uv(kSamples);
   for (int s = 0; s < kSamples; ++s) {
     const double a = -kArchSpan + 2 * kArchSpan * s / (kSamples - 1);
-    const Vec3d dir(std::sin(a), 0, std::cos(a));
-    const double corners[4][2] = {{radius, top}, {radius, bottom}, {radius - kThickness, bottom},
-                                  {radius - kThickness, top}};
+    const double corners[4][2] = {{0, top}, {0, bottom}, {1, bottom}, {1, top}};
     for (int q = 0; q < 4; ++q) {
+      const double inset = corners[q][0] * kThickness;
       VertexInfo v;
       v.part = part;
       v.jaw = upper ? 0.0 : 1.0;
-      v.p = Vec3d(centre.x() + corners[q][0] * dir.x(), corners[q][1], centre.z() + corners[q][0] * dir.z());
+      v.p = Vec3d(centre.x() + (half_width - inset) * std::sin(a), corners[q][1],
+                  centre.z() + (depth - inset) * std::cos(a));
       section[s][q] = mesh.AddVertex(v);
     }
     for (int q = 0; q <= 4; ++q) {
@@ -230,8 +231,8 @@ void BuildMouth(Mesh& mesh) {
   double lip_z = -1.0;
   for (int v : mesh.mouth_rim) lip_z = std::max(lip_z, mesh.vertices[v].p.z());
   BuildCavity(mesh);
-  BuildTeeth(mesh, /*upper=*/true, lip_z - 0.0065);
-  BuildTeeth(mesh, /*upper=*/false, lip_z - 0.0065);
+  BuildTeeth(mesh, /*upper=*/true, lip_z - 0.0075);
+  BuildTeeth(mesh, /*upper=*/false, lip_z - 0.0085);
 }
 
 }  // namespace gaia::procedural

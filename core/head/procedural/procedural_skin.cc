@@ -1,8 +1,9 @@
 // The skin of the procedural head: a lofted surface (horizontal superellipse rings whose radii
-// follow a cranium profile above the ears and a knot table down to the neck), facial relief
-// added along the ring normals, eye sockets wrapped around lid ellipsoids, two eyelid slits
-// and the mouth slit cut along grid rows. Eyelid vertices are stored folded onto the open lid
-// margins, with their closed positions beside them for the eyelid blendshapes.
+// follow a cranium profile above the ears and a knot table down through the neck to the
+// shoulders and upper torso), facial relief added along the ring normals, eye sockets wrapped
+// around lid ellipsoids, two eyelid slits and the mouth slit cut along grid rows. Eyelid
+// vertices are stored folded onto the open lid margins, with their closed positions beside them
+// for the eyelid blendshapes.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -16,7 +17,6 @@ namespace {
 
 constexpr double kDeg = kPi / 180.0;
 constexpr double kFaceHalfAngle = 60.0 * kDeg;
-constexpr double kHairlineY = 0.072;
 constexpr double kLidTuck = 0.0008;  // folded lid skin tucks this far behind the margin
 
 std::vector<double> Linspace(double a, double b, int intervals) {
@@ -25,16 +25,19 @@ std::vector<double> Linspace(double a, double b, int intervals) {
   return out;
 }
 
-// Row heights from the crown down; rows land exactly on the eye and mouth slits.
+// Row heights from the crown down: cosine-spaced over the cranium, then bands that land exactly
+// on the eye and mouth slits (denser around the eyes and lips), the neck and the torso.
 std::vector<double> RowHeights() {
   std::vector<double> ys;
-  const double phi_end = std::acos((kHairlineY - kCraniumCentreY) / kCraniumHalfHeight);
-  constexpr int kCraniumRows = 14;
+  const double phi_end = std::acos((kHairlineY - kCraniumBaseY) / kCraniumHalfHeight);
+  constexpr int kCraniumRows = 16;
   for (int k = 1; k <= kCraniumRows; ++k) {
-    ys.push_back(kCraniumCentreY + kCraniumHalfHeight * std::cos(phi_end * k / kCraniumRows));
+    ys.push_back(kCraniumBaseY + kCraniumHalfHeight * std::cos(phi_end * k / kCraniumRows));
   }
-  for (auto [a, b, n] : {std::tuple{kHairlineY, kEyeCutY, 19}, {kEyeCutY, kMouthY, 30},
-                         {kMouthY, kNeckY, 27}, {kNeckY, kNeckBottomY, 11}}) {
+  for (auto [a, b, n] : {std::tuple{kHairlineY, 0.042, 14}, {0.042, kEyeCutY, 8}, {kEyeCutY, 0.018, 7},
+                         {0.018, -0.024, 17}, {-0.024, kMouthY, 6}, {kMouthY, -0.050, 7},
+                         {-0.050, kNeckY, 18}, {kNeckY, -0.160, 7}, {-0.160, -0.245, 9},
+                         {-0.245, kTorsoBottomY, 3}}) {
     for (double y : Linspace(a, b, n)) ys.push_back(y);
   }
   return ys;
@@ -65,6 +68,9 @@ int NearestIndex(const std::vector<double>& values, double target) {
 struct Grid {
   std::vector<double> ys, lambdas;
   int eye_row = 0, mouth_row = 0, neck_row = 0;
+  // Island v of each row by arc length: the scalp's (crown 1 → neck row 0, measured behind the
+  // ears) and the neck island's (neck row 1 → torso bottom 0, mean over all columns).
+  std::vector<double> scalp_v, neck_v;
   std::vector<std::vector<int>> upper, lower;  // [row][col] vertex; lower differs on slits
   std::vector<std::vector<bool>> slit;         // [row][col] duplicated on a slit row
 };
@@ -75,17 +81,18 @@ void FoldEyelid(VertexInfo& v, double y, bool below_slit, const Mesh& mesh) {
     const double x = v.p.x();
     const double u = AlmondU(x, eye);
     if (std::abs(u) >= 1.0 || v.front <= 0.0) continue;
-    const bool inside = y == kEyeCutY || (y < UpperMarginY(u) && y > LowerMarginY(u));
+    const double upper = UpperMarginY(u, eye), lower = LowerMarginY(u, eye);
+    const bool inside = y == kEyeCutY || (y < upper && y > lower);
     if (!inside) continue;
     const Vec3d& c = mesh.eye_centre[eye];
     v.lid_eye = eye;
     v.lid_closed = Vec3d(x, y, LidZ(x, y, c));
     if (!below_slit) {
-      const double f = (y - kEyeCutY) / (UpperMarginY(u) - kEyeCutY);
-      v.p = Vec3d(x, UpperMarginY(u), LidZ(x, UpperMarginY(u), c) - kLidTuck * f);
+      const double f = (y - kEyeCutY) / (upper - kEyeCutY);
+      v.p = Vec3d(x, upper, LidZ(x, upper, c) - kLidTuck * f);
     } else {
-      const double f = (kEyeCutY - y) / (kEyeCutY - LowerMarginY(u));
-      v.p = Vec3d(x, LowerMarginY(u), LidZ(x, LowerMarginY(u), c) - kLidTuck * f);
+      const double f = (kEyeCutY - y) / (kEyeCutY - lower);
+      v.p = Vec3d(x, lower, LidZ(x, lower, c) - kLidTuck * f);
     }
     return;
   }
@@ -102,7 +109,7 @@ double SkinJawWeight(double x, double y, double lambda, bool on_mouth_slit, bool
     const double band = 0.0005 + (1.0 - m) * 0.010;
     vertical = SmoothStep(kMouthY + band, kMouthY - band, y);
   }
-  const double throat = SmoothStep(-0.118, -0.096, y);
+  const double throat = SmoothStep(-0.110, -0.088, y);
   const double sides = SmoothStep(0.17, 0.57, std::cos(lambda));
   return vertical * throat * sides;
 }
@@ -144,16 +151,38 @@ Island CellIsland(double lambda_mid, double y_top, double y_bottom) {
 
 // Per-corner UV of grid point (r, c); `lambda` is the unwrapped longitude of that corner.
 Vec2d GridUv(Island island, const Grid& g, int r, double lambda) {
-  const double y = r < 0 ? kCraniumCentreY + kCraniumHalfHeight : g.ys[r];
   switch (island) {
     case Island::kFace:
-      return {(lambda + kFaceHalfAngle) / (2 * kFaceHalfAngle),
-              (y - kNeckY) / (kHairlineY - kNeckY)};
+      return {(lambda + kFaceHalfAngle) / (2 * kFaceHalfAngle), (g.ys[r] - kNeckY) / (kHairlineY - kNeckY)};
     case Island::kNeck:
-      return {(lambda + kPi) / (2 * kPi), (y - kNeckBottomY) / (kNeckY - kNeckBottomY)};
+      return {(lambda + kPi) / (2 * kPi), g.neck_v[r]};
     default:
-      return {(lambda + kPi) / (2 * kPi), 1.0 - (r + 1.0) / (g.neck_row + 1.0)};
+      return {(lambda + kPi) / (2 * kPi), r < 0 ? 1.0 : g.scalp_v[r]};
   }
+}
+
+// v of rows r0 … r1 by the mean arc length down the given columns from `top` (the crown pole,
+// or row r0 itself when null): 1 at the top, 0 at row r1.
+std::vector<double> ArcV(const Mesh& mesh, const Grid& g, int r0, int r1, const std::vector<int>& cols,
+                         const Vec3d* top) {
+  std::vector<double> arc(g.ys.size(), 0.0);
+  double length = 0;
+  for (int r = r0; r <= r1; ++r) {
+    double sum = 0;
+    for (int c : cols) {
+      const Vec3d& p = mesh.vertices[g.upper[r][c]].p;
+      if (r > r0) {
+        sum += (p - mesh.vertices[g.lower[r - 1][c]].p).norm();
+      } else if (top != nullptr) {
+        sum += (p - *top).norm();
+      }
+    }
+    length += sum / static_cast<double>(cols.size());
+    arc[r] = length;
+  }
+  std::vector<double> v(g.ys.size(), 0.0);
+  for (int r = r0; r <= r1; ++r) v[r] = 1.0 - arc[r] / length;
+  return v;
 }
 
 void AddGridFaces(Mesh& mesh, const Grid& g, int pole) {
@@ -241,9 +270,16 @@ void BuildSkin(Mesh& mesh) {
   g.mouth_row = NearestIndex(g.ys, kMouthY);
   g.neck_row = NearestIndex(g.ys, kNeckY);
   VertexInfo crown;
-  crown.p = SkinPoint(0.0, kCraniumCentreY + kCraniumHalfHeight, mesh.eye_centre);
+  crown.p = SkinPoint(0.0, kCraniumBaseY + kCraniumHalfHeight, mesh.eye_centre);
   const int pole = mesh.AddVertex(crown);
   AddGridVertices(mesh, g);
+  std::vector<int> back, all;
+  for (int c = 0; c < static_cast<int>(g.lambdas.size()); ++c) {
+    all.push_back(c);
+    if (std::abs(g.lambdas[c]) >= 90.0 * kDeg) back.push_back(c);
+  }
+  g.scalp_v = ArcV(mesh, g, 0, g.neck_row, back, &crown.p);
+  g.neck_v = ArcV(mesh, g, g.neck_row, static_cast<int>(g.ys.size()) - 1, all, nullptr);
   AddGridFaces(mesh, g, pole);
   RecordMouthRim(mesh, g);
   RecordRegressorSets(mesh, g);
