@@ -67,8 +67,8 @@ Vec3d ShapeAnchor(const Mesh& mesh, const VertexInfo& v) {
     case Part::kRightEyeball: return mesh.eye_centre[1];
     case Part::kLeftEar: return mesh.ear_anchor[0];
     case Part::kRightEar: return mesh.ear_anchor[1];
-    case Part::kUpperTeeth: return mesh.upper_teeth_centre;
-    case Part::kLowerTeeth: return mesh.lower_teeth_centre;
+    case Part::kUpperTeeth: return mesh.upper_teeth_front;
+    case Part::kLowerTeeth: return mesh.lower_teeth_front;
     default: return v.p;
   }
 }

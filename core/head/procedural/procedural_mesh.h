@@ -73,7 +73,9 @@ struct Mesh {
   std::array<std::vector<int>, 2> eye_equator;          // eyeball rings through the centres
   std::array<Vec3d, 2> eye_centre;                       // left, right
   std::array<Vec3d, 2> ear_anchor;                       // where each ear meets the head
-  Vec3d upper_teeth_centre = Vec3d::Zero(), lower_teeth_centre = Vec3d::Zero();
+  // Front of each dental arch: the teeth move rigidly with the shape fields sampled there, i.e.
+  // with the lips in front of them.
+  Vec3d upper_teeth_front = Vec3d::Zero(), lower_teeth_front = Vec3d::Zero();
   std::vector<int> mouth_rim;                            // skin vertices around the slit
   std::vector<double> mouth_rim_theta;                   // angle of each rim vertex (π left corner)
 

@@ -172,10 +172,10 @@ void BuildTeeth(Mesh& mesh, bool upper, double front_z) {
   constexpr double kThickness = 0.006, kArchSpan = 80.0 * kPi / 180.0;
   const double half_width = upper ? 0.0195 : 0.0182, depth = upper ? 0.024 : 0.0225;
   const double top = upper ? kMouthY + 0.008 : kMouthY - 0.0030;
-  const double bottom = upper ? kMouthY - 0.0020 : kMouthY - 0.0115;
+  const double bottom = upper ? kMouthY - 0.0020 : kMouthY - 0.0095;
   const double fz = upper ? front_z : front_z - 0.0015;
   const Vec3d centre(0, 0.5 * (top + bottom), fz - depth);
-  (upper ? mesh.upper_teeth_centre : mesh.lower_teeth_centre) = centre;
+  (upper ? mesh.upper_teeth_front : mesh.lower_teeth_front) = Vec3d(0, centre.y(), fz);
   const Part part = upper ? Part::kUpperTeeth : Part::kLowerTeeth;
   const Island island = upper ? Island::kUpperTeeth : Island::kLowerTeeth;
   // Cross-section corners: outer-top, outer-bottom, inner-bottom, inner-top (inset: 0 or 1).
@@ -232,7 +232,7 @@ void BuildMouth(Mesh& mesh) {
   for (int v : mesh.mouth_rim) lip_z = std::max(lip_z, mesh.vertices[v].p.z());
   BuildCavity(mesh);
   BuildTeeth(mesh, /*upper=*/true, lip_z - 0.0075);
-  BuildTeeth(mesh, /*upper=*/false, lip_z - 0.0085);
+  BuildTeeth(mesh, /*upper=*/false, lip_z - 0.0100);
 }
 
 }  // namespace gaia::procedural

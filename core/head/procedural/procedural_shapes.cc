@@ -49,7 +49,7 @@ DisplacementField ShapeField(int k) {
         return Vec3d(0.15 * p.x() * Bump(p, {0, -0.008, 0.098}, {0.016, 0.012, 0.02}), 0, 0);
       };
     case kShapeEyeSpacing:
-      return TermsField({Sym({kEyeX, 0.03, 0.07}, {0.016, 0.012, 0.03}, {0.002, 0, 0})});
+      return TermsField({Sym({kEyeX, 0.031, 0.058}, {0.016, 0.012, 0.03}, {0.002, 0, 0})});  // on the eyeball
     case kShapeChin:
       return TermsField({One({0, kChinY, 0.078}, {0.017, 0.011, 0.02}, {0, -0.001, 0.004})});
     case kShapeCheekbones:
@@ -120,8 +120,8 @@ DisplacementField ShapeField(int k) {
       return TermsField({One({0, 0.030, -0.120}, {0.050, 0.040, 0.03}, {0, 0, -0.004})});
     case kShapeNeckWidth:
       return [](const Vec3d& p, double) {
-        const double band = SmoothStep(-0.19, -0.16, p.y()) * (1.0 - SmoothStep(-0.10, -0.08, p.y()));
-        return Vec3d(0.08 * p.x() * band, 0, 0.08 * (p.z() + 0.026) * band);
+        const double band = SmoothStep(-0.21, -0.15, p.y()) * (1.0 - SmoothStep(-0.11, -0.08, p.y()));
+        return Vec3d(0.045 * p.x() * band, 0, 0.045 * (p.z() + 0.026) * band);
       };
     case kShapeShoulderWidth:
       return [](const Vec3d& p, double) { return Vec3d(0.06 * p.x() * SmoothStep(-0.16, -0.22, p.y()), 0, 0); };
@@ -139,7 +139,7 @@ DisplacementField ShapeField(int k) {
         return Vec3d(0.08 * (p - base) * Bump(p, {0, 0.006, 0.098}, {0.013, 0.022, 0.016}));
       };
     case kShapeAdamsApple:
-      return TermsField({One({0, -0.115, 0.030}, {0.008, 0.010, 0.015}, {0, 0, 0.004})});
+      return TermsField({One({0, -0.115, 0.030}, {0.008, 0.010, 0.015}, {0, 0, 0.0022})});
     case kShapeMouthCornerTilt:
       return TermsField({Sym(kLipCorner, {0.008, 0.007, 0.02}, {0, 0.0008, 0})});
     case kShapeEpicanthicFold:

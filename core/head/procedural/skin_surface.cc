@@ -93,7 +93,8 @@ double NoseRelief(double x, double y) {
   constexpr double kTipRound = 0.0035;  // the lobule's rounding below the tip
   if (y <= kNasionY + 0.008 && y >= kNoseTipY) {
     const double t = Clamp((kNasionY - y) / (kNasionY - kNoseTipY), 0.0, 1.0);
-    h = 0.0005 + 0.0170 * std::pow(t, 1.1) + 0.0025 * SmoothStep(0.6, 1.0, t);
+    h = 0.0030 * SmoothStep(kNasionY + 0.008, kNasionY - 0.002, y) + 0.0150 * std::pow(t, 1.1) +
+        0.0025 * SmoothStep(0.6, 1.0, t);
     w = 0.0052 + 0.0030 * t + 0.0050 * SmoothStep(0.55, 1.0, t);
   } else if (y < kNoseTipY && y > kSubnasaleY) {
     const double t = (kNoseTipY - y) / (kNoseTipY - kSubnasaleY);
@@ -194,10 +195,14 @@ double EyeX(int eye) { return eye == 0 ? kEyeX : -kEyeX; }
 
 double FrontWeight(double lambda) { return SmoothStep(0.17, 0.5, std::cos(lambda)); }
 
+// The cornea's apex sits this far behind the face surface at the eye centre: the eyes are set
+// into the orbits, the nose bridge and the lateral rims in front of them in turned views.
+constexpr double kEyeSetBack = 0.0022;
+
 Vec3d EyeCentre(int eye) {
   const double y = kEyeCutY + 0.0015;
   const Vec3d surface = FacePoint(LambdaForX(EyeX(eye), y), y);
-  return {EyeX(eye), y, surface.z() - kEyeballRadius - kCorneaBulge - 0.0002};
+  return {EyeX(eye), y, surface.z() - kEyeballRadius - kCorneaBulge - kEyeSetBack};
 }
 
 Vec3d EarAnchor(int ear) {
@@ -228,6 +233,10 @@ Vec3d SkinPoint(double lambda, double y, const std::array<Vec3d, 2>& eye_centres
   for (const Vec3d& c : eye_centres) {
     const double w = front * SocketWeight(p.x(), y, c);
     if (w > 0.0) p.z() += w * (LidZ(p.x(), y, c) - p.z());
+    // The skin never dips behind the eyeball: lids and canthi cover it from every side.
+    constexpr double kCover = kEyeballRadius + kCorneaBulge + 0.0010;
+    const double r2 = Square(p.x() - c.x()) + Square(y - c.y());
+    if (r2 < kCover * kCover) p.z() = std::max(p.z(), c.z() + std::sqrt(kCover * kCover - r2));
   }
   return p;
 }
