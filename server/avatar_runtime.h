@@ -23,7 +23,7 @@
 
 namespace gaia {
 
-inline constexpr int kProceduralGeneratorVersion = 1;
+inline constexpr int kProceduralGeneratorVersion = 2;  // 2: issue 16 (drawn shape, new head)
 inline constexpr int kProceduralZDim = 512;
 inline constexpr int kNeuralGeneratorVersion = 1;
 

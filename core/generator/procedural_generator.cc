@@ -7,6 +7,7 @@
 #include "core/avatar/identity.h"
 #include "core/generator/procedural/appearance_painter.h"
 #include "core/generator/procedural/expression_creases.h"
+#include "core/generator/procedural/identity_shape.h"
 #include "core/generator/procedural/identity_traits.h"
 #include "core/generator/procedural/shaped_vertices.h"
 #include "core/head/flame_params.h"
@@ -137,6 +138,10 @@ ProceduralGenerator::ProceduralGenerator(std::shared_ptr<const AvatarRig> rig) :
   anchors_ = ComputeFaceAnchors(head);
   regions_ = ClassifyTexels(head, b);
   template_surface_ = ComputeTexelSurface(head, b, head.v_template);
+  lids_closed_ = template_surface_.position;
+  if (head.has_eyelids()) {
+    lids_closed_ = ComputeTexelSurface(head, b, head.v_template + head.l_eyelid + head.r_eyelid).position;
+  }
   const std::vector<float> vertex_occlusion = VertexOcclusion(head);
   occlusion_.resize(b.size());
   for (int g = 0; g < b.size(); ++g) {
@@ -158,10 +163,13 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
                                                                         ThreadPool* pool) const {
   const HeadModel& head = *rig_->head;
   RETURN_IF_ERROR(ValidateSpec(spec, head));
-  const IdentityTraits traits = DrawIdentityTraits(spec.z.empty() ? spec.seed : SeedOfLatent(spec.z));
+  const uint64_t seed = spec.z.empty() ? spec.seed : SeedOfLatent(spec.z);
+  const IdentityTraits traits = DrawIdentityTraits(seed);
   GeneratedIdentity out;
-  out.beta = spec.beta;
-  out.beta.resize(head.n_shape, 0.0f);
+  out.beta = DrawIdentityShape(head, traits, seed);  // the seed's face, moved by the spec's β
+  for (size_t k = 0; k < spec.beta.size(); ++k) {
+    out.beta[k] = Clamp(out.beta[k] + spec.beta[k], -kMaxCoefficient, kMaxCoefficient);
+  }
   out.w_s = traits.ToLatent();
   const UvBindings& b = *rig_->map_bindings;
   const TexelSurface surface = ComputeTexelSurface(head, b, ShapedVertices(head, out.beta));
@@ -180,6 +188,7 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
       texel.part = regions_.part[g];
       texel.lips_share = regions_.lips_share[g];
       texel.template_position = template_surface_.position[g];
+      texel.lids_closed_position = lids_closed_[g];
       texel.normal = surface.normal[g];
       texel.tangent = surface.tangent[g];
       texel.occlusion = occlusion_[g];

@@ -5,8 +5,11 @@
 // masks (the procedural head, or FLAME with SMIRK's masks).
 //
 // Identity branch (seed or z, β): traits drawn from the seed (identity_traits.h) → skin tone,
-// redness, pores, freckles, beard shadow, hair colour/style/hairline/volume, eyebrows, iris
-// colour, lips, age; painted per texel on the β-shaped neutral head (appearance_painter.h) with
+// redness, pores, freckles, beard shadow, hair colour/style/hairline/volume, eyebrows (shape,
+// tilt, length), iris colour, lips, age, sex-typical cues; the identity's shape β drawn from the
+// seed as well (identity_shape.h) with the spec's β added to it (GeneratedIdentity.beta, what LBS
+// uses; the spec's β alone on heads other than the procedural one); painted per texel on the
+// β-shaped neutral head (appearance_painter.h) with
 // baked soft key/fill lighting, cavity occlusion and a view-facing SH band-1 term; Gaussians
 // sized to the texel spacing, flattened along the normal, hair and brows elongated along their
 // flow, hair lifted off the scalp by position offsets. The latent w_s is the trait vector.
@@ -58,6 +61,7 @@ class ProceduralGenerator : public Generator {
   FaceAnchors anchors_;
   TexelRegions regions_;
   TexelSurface template_surface_;
+  std::vector<Vec3f> lids_closed_;         // [G] template positions with both eyelids closed
   std::vector<float> occlusion_;           // [G of the map bindings]
   std::vector<int> mask_gaussians_;        // map-binding indices of M's texels
   std::vector<std::array<CreasePattern, kMaxCreases>> creases_;  // [mask_gaussians_]

@@ -36,7 +36,7 @@ TEST(RenderSet, MatchesRenderAndRecordsCameraAndLandmarks) {
   WriteFile(dir / "set.json", R"([
     {"name": "a", "seed": 5},
     {"name": "b", "seed": 5, "params": {"jaw_pose": [0.3, 0, 0], "expr": [0, 1.0]}, "yaw": 0.3, "pitch": -0.1},
-    {"name": "c", "seed": 6, "params": {"rotation": [0, 0.4, 0], "shape": [1.5, 0, 0, 1]}}])");
+    {"name": "c", "seed": 5, "params": {"rotation": [0, 0.4, 0], "shape": [1.5, 0, 0, 1]}}])");
   WriteFile(dir / "b.json", R"({"jaw_pose": [0.3, 0, 0], "expr": [0, 1.0]})");
   const std::string flags = " --resolution 96 --uv-resolution 64";
   CommandResult r = RunTool("render-set " + (dir / "set.json").string() + flags + " --out " + (dir / "out").string());
@@ -53,8 +53,8 @@ TEST(RenderSet, MatchesRenderAndRecordsCameraAndLandmarks) {
   const json& c = doc["renders"][2];
   EXPECT_EQ(b["name"], "b");
   EXPECT_EQ(b["image"], "b.png");
-  EXPECT_EQ(a["landmarks_rest"], b["landmarks_rest"]);  // one identity (its β: the spec's, none)
-  EXPECT_GT(c["landmarks_rest"][16][0].get<double>(), a["landmarks_rest"][16][0].get<double>() + 0.002);  // β0: wider
+  EXPECT_EQ(a["landmarks_rest"], b["landmarks_rest"]);  // one identity (its β: the seed's own)
+  EXPECT_GT(c["landmarks_rest"][16][0].get<double>(), a["landmarks_rest"][16][0].get<double>() + 0.002);  // same seed, β0 added: wider
   // The jaw lowers the inner lower lip (66) against the rest pose; the rotation turns the head.
   EXPECT_LT(b["landmarks"][66][1].get<double>(), a["landmarks"][66][1].get<double>() - 0.005);
   for (int i = 0; i < 16; ++i) EXPECT_NEAR(a["head_to_world"][i].get<double>(), i % 5 == 0 ? 1.0 : 0.0, 1e-6) << i;

@@ -26,6 +26,13 @@ float Knots(const std::array<std::pair<float, float>, N>& k, float x) {
 
 Vec3f TangentPart(const Vec3f& v, const Vec3f& n) { return v - n * n.dot(v); }
 
+// Height of the brow's centre line (head units above the eye centres) at t ∈ [0, 1] from its
+// inner end to its tail: an arch peaking at t = 0.62, falling 0.03 toward the tail. At the mean
+// arch (0.6) it is the line the procedural head's landmarks 17–26 lie on (procedural_landmarks.cc).
+float BrowCentre(float t, float arch) {
+  return 0.34f + 0.117f * arch * (1.0f - Square((t - 0.62f) / 0.62f)) - 0.03f * t;
+}
+
 }  // namespace
 
 AppearancePainter::AppearancePainter(const FaceAnchors& anchors, const IdentityTraits& traits)
@@ -95,32 +102,46 @@ PaintedGaussian AppearancePainter::PaintSurface(const TexelSample& texel, const 
   const float seam = (1.0f - SmoothStep(0.02f, 0.06f, std::abs(q.y() - mouth.y()))) *
                      (1.0f - SmoothStep(0.9f, 1.1f, std::abs(q.x() - mouth.x()) * u / anchors_.mouth_half_width)) * front;
   albedo *= 1.0f - 0.3f * seam;
-  // Lash lines on the lid margins around each eyeball.
-  for (int eye = 0; eye < 2; ++eye) {
-    const Vec3f d = p - anchors_.eye[eye];
-    const float gap = (d.norm() - anchors_.eyeball_radius) / u;
-    if (gap > 0.06f || std::abs(d.x()) > 0.26f * u || d.z() < 0) continue;
-    const bool upper = d.y() > -0.1f * u;
-    const float margin = 1.0f - SmoothStep(upper ? 0.012f : 0.006f, upper ? 0.05f : 0.03f, gap);
-    albedo *= 1.0f - (upper ? 0.85f : 0.35f) * margin;
-  }
-  if (texel.part == TexelPart::kNeck) {
-    const float under_jaw = SmoothStep(-3.3f, -2.3f, q.y()) * SmoothStep(-0.5f, 0.3f, texel.normal.z() + 0.3f);
-    albedo *= 0.95f * (1.0f - 0.28f * under_jaw);
-  }
+  for (int eye = 0; eye < 2; ++eye) albedo *= 1.0f - LashLine(texel, eye);
+  // The jaw's shadow on the throat: by position (below the menton, fading down the neck), so it
+  // runs continuously across the face, neck and torso texels.
+  const float under_jaw = SmoothStep(-1.75f, -2.1f, q.y()) * (1.0f - SmoothStep(-2.6f, -3.3f, q.y())) *
+                          SmoothStep(-0.5f, 0.3f, texel.normal.z() + 0.3f);
+  albedo *= 1.0f - 0.25f * under_jaw;
   out.albedo = albedo;
   out.sheen = 0.22f;
   return out;
+}
+
+// Darkening of the lash line of one eye. The lash line is the lid skin that meets its opposite
+// lid at the slit when the eyelids close (kLidMeetY below the eye centre): open, that skin lies
+// folded on the lid margins and draws the eye's outline; closed, it is one line across the shut
+// eye, and the rest of the lid is plain skin. Skin that the lids don't move takes only a faint
+// outline of the upper margin.
+float AppearancePainter::LashLine(const TexelSample& texel, int eye) const {
+  constexpr float kLidMeetY = 0.024f;   // head units below the eye centre (1.5 mm)
+  const float u = anchors_.unit;
+  const Vec3f& p = texel.template_position;
+  const Vec3f d = p - anchors_.eye[eye];
+  const float gap = (d.norm() - anchors_.eyeball_radius) / u;
+  if (gap > 0.06f || std::abs(d.x()) > 0.26f * u || d.z() < 0) return 0.0f;
+  const bool upper = d.y() > -kLidMeetY * u;
+  const float lid_travel = (texel.lids_closed_position - p).norm() / u;
+  if (lid_travel < 0.005f) return upper ? 0.2f * (1.0f - SmoothStep(0.006f, 0.025f, gap)) : 0.0f;
+  const float closed_y = (texel.lids_closed_position.y() - anchors_.eye[eye].y()) / u;
+  const float line = 1.0f - SmoothStep(upper ? 0.012f : 0.006f, upper ? 0.03f : 0.018f, std::abs(closed_y + kLidMeetY));
+  return (upper ? 0.85f : 0.35f) * line;
 }
 
 void AppearancePainter::PaintBrows(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const {
   if (texel.normal.z() < 0.15f) return;
   const float x = std::abs(q.x());
   if (x < 0.05f || x > 1.05f) return;
-  const float t = (x - 0.12f) / 0.83f;  // 0 at the inner end, 1 at the tail
-  const float centre = 0.38f + 0.11f * traits_.brow_arch * (1.0f - Square((t - 0.55f) / 0.55f)) - 0.04f * t;
+  const float t = (x - 0.13f) / 0.8f;  // 0 at the inner end, 1 at the tail
+  const float centre = BrowCentre(t, traits_.brow_arch) + traits_.brow_tilt * (t - 0.5f);
   const float width = traits_.brow_thickness * (1.15f - 0.65f * Clamp(t, 0.0f, 1.0f));
-  const float along = SmoothStep(-0.05f, 0.06f, t) * (1.0f - SmoothStep(0.9f, 1.02f, t));
+  const float along = SmoothStep(-0.05f, 0.06f, t) *
+                      (1.0f - SmoothStep(traits_.brow_length - 0.1f, traits_.brow_length + 0.02f, t));
   float density = (1.0f - SmoothStep(0.55f * width, width, std::abs(q.y() - centre))) * along;
   if (density <= 0) return;
   const Vec3f& p = texel.template_position;
@@ -204,6 +225,10 @@ PaintedGaussian AppearancePainter::PaintEyeball(const TexelSample& texel, int ey
   colour *= 1.0f - 0.3f * SmoothStep(0.2f, 0.75f, d.y());  // the upper lid's shadow
   out.albedo = colour;
   out.scale_factor = Vec3f(1.3f, 1.3f, 0.3f);
+  // The back of the eyeball is never seen; its sparse texels would grow into splats that poke
+  // out beside the lids in turned views.
+  out.max_scale = 0.03f * anchors_.unit;
+  if (theta > 1.45f) out.opacity = 0.0f;
   out.sheen = 0.08f;
   out.shading = 0.45f;
   return out;

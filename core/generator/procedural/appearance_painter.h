@@ -34,6 +34,7 @@ struct TexelSample {
   TexelPart part = TexelPart::kSkin;
   float lips_share = 0;
   Vec3f template_position = Vec3f::Zero();  // on the neutral template (noise, placement)
+  Vec3f lids_closed_position = Vec3f::Zero();  // the same texel with both eyelids closed
   Vec3f normal = Vec3f::UnitZ();            // of the identity's shaped surface
   Vec3f tangent = Vec3f::UnitX();
   float occlusion = 1.0f;                   // cavity term of the template, 0 … 1
@@ -46,6 +47,7 @@ class AppearancePainter {
 
  private:
   PaintedGaussian PaintSurface(const TexelSample& texel, const Vec3f& q) const;
+  float LashLine(const TexelSample& texel, int eye) const;
   void PaintBrows(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const;
   void PaintHair(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const;
   PaintedGaussian PaintEyeball(const TexelSample& texel, int eye) const;

@@ -16,6 +16,7 @@ float Area(const Eigen::Matrix<float, 3, 2>& j) { return j.col(0).cross(j.col(1)
 
 float Sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 
+constexpr float kStrainDeadZone = 1e-3f;  // relative area change below which skin is unstrained
 }  // namespace
 
 ExpressionCreases::ExpressionCreases(const ProceduralGenerator& generator,
@@ -82,7 +83,10 @@ void ExpressionCreases::Generate(const ExpressionInput& input, AttributeMaps& de
         const float compression = std::max(0.0f, 1.0f - (j * crease.axis_uv).norm());
         shade += 0.4f * depth_ * crease.profile * SmoothStep(0.01f, 0.14f, compression);
       }
-      const float area_ratio = Area(j) / t.neutral_area;
+      // Area change under 0.1% is rounding (LBS sums the shape blendshapes in another order than
+      // the neutral head here), not strain: the neutral frame must equal the identity's lift.
+      const float raw_ratio = Area(j) / t.neutral_area;
+      const float area_ratio = std::abs(raw_ratio - 1.0f) < kStrainDeadZone ? 1.0f : raw_ratio;
       shade += Clamp(0.25f * (area_ratio - 1.0f), -0.07f, 0.05f);
       if (t.cavity) shade += 0.18f * jaw_open;
       for (int c = 0; c < 3; ++c) d[kAttrColor + c] = shade * t.colour[c] / t.colour_slope[c];

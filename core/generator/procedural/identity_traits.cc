@@ -33,7 +33,8 @@ IdentityTraits DrawIdentityTraits(uint64_t seed) {
   t.freckles = rng.Uniform() < 0.3 ? U(rng, 0.3f, 1.0f) * (1.0f - melanin) : 0.0f;
   t.pores = U(rng, 0.3f, 1.0f);
   t.age = U(rng, 0.0f, 1.0f);
-  t.stubble = rng.Uniform() < 0.35 ? U(rng, 0.3f, 1.0f) : 0.0f;
+  t.sex = rng.Uniform() < 0.5 ? U(rng, 0.0f, 0.35f) : U(rng, 0.65f, 1.0f);
+  t.stubble = t.sex > 0.5f && rng.Uniform() < 0.6 ? U(rng, 0.3f, 1.0f) : 0.0f;
   // Hair: natural colours; grey with age.
   const std::array<Vec3f, 7> hair = {Vec3f(0.05f, 0.04f, 0.035f), Vec3f(0.12f, 0.08f, 0.05f),
                                      Vec3f(0.25f, 0.16f, 0.09f),  Vec3f(0.42f, 0.27f, 0.14f),
@@ -49,8 +50,10 @@ IdentityTraits DrawIdentityTraits(uint64_t seed) {
   t.part_side = rng.Uniform() < 0.5 ? 1.0f : -1.0f;
   t.nape = t.hair_style == HairStyle::kVolume ? U(rng, -2.1f, -1.6f) : U(rng, -1.6f, -1.1f);
   t.brow = Lerp(t.hair, Vec3f(0.06f, 0.045f, 0.035f), 0.4f);
-  t.brow_thickness = U(rng, 0.06f, 0.12f);
+  t.brow_thickness = U(rng, 0.05f, 0.13f) * (t.sex > 0.5f ? 1.1f : 0.85f);
   t.brow_arch = U(rng, 0.2f, 1.0f);
+  t.brow_tilt = U(rng, -0.05f, 0.05f);
+  t.brow_length = U(rng, 0.8f, 1.0f);
   const std::array<Vec3f, 6> iris = {Vec3f(0.22f, 0.12f, 0.05f), Vec3f(0.38f, 0.22f, 0.08f),
                                      Vec3f(0.42f, 0.38f, 0.18f), Vec3f(0.25f, 0.4f, 0.25f),
                                      Vec3f(0.3f, 0.45f, 0.62f),  Vec3f(0.45f, 0.5f, 0.55f)};
@@ -71,6 +74,7 @@ std::vector<float> IdentityTraits::ToLatent() const {
   w.insert(w.end(), {brow_thickness, brow_arch});
   put3(iris);
   put3(lips);
+  w.insert(w.end(), {sex, brow_tilt, brow_length});
   return w;
 }
 
@@ -88,6 +92,7 @@ IdentityTraits IdentityTraits::FromLatent(const std::vector<float>& w) {
   t.brow_thickness = w[i++]; t.brow_arch = w[i++];
   t.iris = get3();
   t.lips = get3();
+  t.sex = w[i++]; t.brow_tilt = w[i++]; t.brow_length = w[i++];
   return t;
 }
 

@@ -22,6 +22,7 @@ struct IdentityTraits {
   float pores = 0.5f;
   float stubble = 0.0f;                      // beard shadow on the lower face
   float age = 0.3f;                          // 0 … 1: depth of creases
+  float sex = 0.5f;                          // 0 female-typical … 1 male-typical (shape cues, stubble)
   Vec3f hair = Vec3f(0.2f, 0.12f, 0.07f);
   HairStyle hair_style = HairStyle::kShort;
   float hairline = 0.75f;                    // front hairline height (head units above the eyes)
@@ -31,6 +32,8 @@ struct IdentityTraits {
   Vec3f brow = Vec3f(0.15f, 0.1f, 0.06f);
   float brow_thickness = 0.09f;
   float brow_arch = 0.5f;
+  float brow_tilt = 0.0f;                    // tail above (+) or below (−) the inner end, head units
+  float brow_length = 0.95f;                 // where the tail ends (t of the brow line)
   Vec3f iris = Vec3f(0.35f, 0.22f, 0.1f);
   Vec3f lips = Vec3f(0.7f, 0.38f, 0.38f);
 
