@@ -25,14 +25,18 @@
 
 #include <memory>
 
-#include "core/avatar/avatar_rig.h"
+#include "core/uv/avatar_rig.h"
 #include "core/generator/generator.h"
 #include "core/generator/procedural/crease_patterns.h"
-#include "core/generator/procedural/face_anchors.h"
+#include "core/head/face_anchors.h"
 #include "core/generator/procedural/texel_regions.h"
 #include "core/generator/procedural/texel_surface.h"
 
 namespace gaia {
+
+// The length of an explicit latent z the procedural generator takes (it is hashed to a seed);
+// that of the usual StyleGAN mapping input.
+inline constexpr int kProceduralZDim = 512;
 
 class ProceduralGenerator : public Generator {
  public:
