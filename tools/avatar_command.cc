@@ -125,13 +125,11 @@ absl::Status RunAvatarSheet(const AvatarCommandOptions& options) {
   const int r = options.resolution;
   if (options.kind == "grid") {
     const std::vector<SheetExpression> expressions = SheetExpressions();
-    constexpr int kIdentities = 6;
+    constexpr int kIdentities = 8;  // seeds S … S+7, each with the shape its seed draws
     RgbImage sheet = MakeRgbImage(r * static_cast<int>(expressions.size()), r * kIdentities, background);
     for (int i = 0; i < kIdentities; ++i) {
       IdentitySpec spec;
       spec.seed = options.seed + static_cast<uint64_t>(i);
-      spec.beta = {static_cast<float>(std::sin(1.7 * i)), static_cast<float>(std::cos(2.3 * i)),
-                   0, 0, static_cast<float>(std::sin(0.9 * i + 1))};
       ASSIGN_OR_RETURN(auto identity, scene->NewIdentity(spec));
       auto avatar = scene->NewAvatar(identity);
       for (size_t e = 0; e < expressions.size(); ++e) {

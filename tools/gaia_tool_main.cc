@@ -51,7 +51,7 @@ ABSL_FLAG(double, radius, 1.0, "orbit distance as a multiple of the default fram
 ABSL_FLAG(int, resolution, 512, "image size of the orbit camera, 16..4096 (render, avatar-sheet)");
 ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (render, export-ply, avatar-sheet)");
 ABSL_FLAG(bool, nearest_blendweight, false, "skin with the nearest vertex's weights (Table 2 ablation)");
-ABSL_FLAG(std::string, kind, "grid", "avatar-sheet: grid (6 identities x 4 expressions) or turn");
+ABSL_FLAG(std::string, kind, "grid", "avatar-sheet: grid (8 identities x 4 expressions) or turn");
 
 namespace gaia {
 namespace {

@@ -68,7 +68,7 @@ TEST(AvatarCommands, AvatarSheetWritesTheGrid) {
   auto image = ReadImage(out);
   ASSERT_TRUE(image.ok());
   EXPECT_EQ(image->width, 4 * 48);
-  EXPECT_EQ(image->height, 6 * 48);
+  EXPECT_EQ(image->height, 8 * 48);  // 8 identities
 }
 
 TEST(AvatarCommands, BadFlagsExitTwoNamingTheFlag) {

@@ -27,10 +27,11 @@ float Knots(const std::array<std::pair<float, float>, N>& k, float x) {
 Vec3f TangentPart(const Vec3f& v, const Vec3f& n) { return v - n * n.dot(v); }
 
 // Height of the brow's centre line (head units above the eye centres) at t ∈ [0, 1] from its
-// inner end to its tail: an arch peaking at t = 0.62, falling 0.03 toward the tail. At the mean
+// inner end to its tail: an arch peaking at t = 0.62, the tail level with the inner end or a
+// little above it (a tail that drops reads as a sad brow). At the mean
 // arch (0.6) it is the line the procedural head's landmarks 17–26 lie on (procedural_landmarks.cc).
 float BrowCentre(float t, float arch) {
-  return 0.34f + 0.117f * arch * (1.0f - Square((t - 0.62f) / 0.62f)) - 0.03f * t;
+  return 0.34f + 0.117f * arch * (1.0f - Square((t - 0.62f) / 0.62f)) + 0.01f * t;
 }
 
 }  // namespace

@@ -20,9 +20,9 @@ std::vector<BumpTerm> ExpressionTerms(int k) {
       return {Sym(kLipCorner, {0.012, 0.010, 0.025}, {0.0055, 0.0075, -0.0040}),
               // AU 25: the stretched lips part over the teeth, the upper lip lifted more.
               Lips(kLipCentre, {0.022, 0.007, 0.02}, {0, 0.0042, -0.0008}, {0, -0.0030, -0.0006}),
-              Sym({0.034, -0.006, 0.080}, {0.014, 0.012, 0.03}, {0.0012, 0.0034, 0.0024}),   // cheeks
+              Sym({0.034, -0.006, 0.080}, {0.014, 0.012, 0.03}, {0.0014, 0.0042, 0.0026}),   // cheeks
               Sym({0.048, 0.012, 0.070}, {0.012, 0.010, 0.03}, {0.0006, 0.0016, 0.0008}),    // malar
-              Sym(lower_lid, {0.013, 0.0045, 0.02}, {0, 0.0015, 0.0006})};                    // lower lids
+              Sym(lower_lid, {0.013, 0.0045, 0.02}, {0, 0.0022, 0.0006})};                    // lower lids
     case kExprFrown:
       return {Sym(kLipCorner + Vec3d(0, -0.002, 0), {0.011, 0.011, 0.025}, {0.0005, -0.0060, -0.0005}),
               One({0, -0.062, 0.078}, {0.015, 0.010, 0.02}, {0, 0.0016, 0.0014}),            // mentalis

@@ -157,7 +157,7 @@ void PlaceNose(const Mesh& mesh, LandmarkEmbedding& e) {
 // Brows 17–26 on the centre line of the default painter's brows at its mean arch and height
 // (appearance_painter.cc, BrowCentre), in the head frame of the eye centres (unit = their
 // distance): x = 0.13 + 0.8 t from the inner end (t = 0) to the tail (t = 0.95, where the hairs
-// thin out), y = 0.34 + 0.07 (1 − ((t − 0.62)/0.62)²) − 0.03 t. 17 is the subject's right tail, 21
+// thin out), y = 0.34 + 0.07 (1 − ((t − 0.62)/0.62)²) + 0.01 t. 17 is the subject's right tail, 21
 // its inner end; 22 the left inner end … 26.
 void PlaceBrows(const Mesh& mesh, LandmarkEmbedding& e) {
   const Vec3d origin = 0.5 * (mesh.eye_centre[0] + mesh.eye_centre[1]);
@@ -165,7 +165,7 @@ void PlaceBrows(const Mesh& mesh, LandmarkEmbedding& e) {
   for (int k = 0; k < 5; ++k) {
     const double t = 0.95 * (4 - k) / 4.0;
     const double qx = 0.13 + 0.8 * t;
-    const double qy = 0.34 + 0.07 * (1 - Square((t - 0.62) / 0.62)) - 0.03 * t;
+    const double qy = 0.34 + 0.07 * (1 - Square((t - 0.62) / 0.62)) + 0.01 * t;
     const double y = origin.y() + unit * qy;
     Set(e, 17 + k, FrontHit(mesh, origin.x() - unit * qx, y));
     Set(e, 26 - k, FrontHit(mesh, origin.x() + unit * qx, y));
