@@ -26,6 +26,8 @@ find_package(nlohmann_json 3 REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 # Debian's OpenImageIO CMake config points at missing files; pkg-config is reliable.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# zstd (libzstd-dev): the entropy coder of GAUSSIANS_Q (core/encode/gaussian_quantized.h).
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(Protobuf REQUIRED)
 # gRPC's config import-checks the protoc plugins of protobuf-compiler-grpc (installed beside it).
 find_package(gRPC CONFIG REQUIRED)

@@ -6,7 +6,7 @@
 namespace gaia::client {
 
 const std::vector<std::string>& OutputFormatNames() {
-  static const std::vector<std::string> names = {"jpeg", "png", "gaussians-f16", "gaussians-f32"};
+  static const std::vector<std::string> names = {"jpeg", "png", "gaussians-f16", "gaussians-f32", "gaussians-q"};
   return names;
 }
 
@@ -15,6 +15,7 @@ absl::StatusOr<gaia::v1::OutputFormat> ParseOutputFormat(const std::string& name
   if (name == "png") return gaia::v1::PNG;
   if (name == "gaussians-f16") return gaia::v1::GAUSSIANS_F16;
   if (name == "gaussians-f32") return gaia::v1::GAUSSIANS_F32;
+  if (name == "gaussians-q") return gaia::v1::GAUSSIANS_Q;
   return absl::InvalidArgumentError(absl::StrFormat(
       "--format: expected one of %s, got '%s'", absl::StrJoin(OutputFormatNames(), ", "), name));
 }
@@ -24,12 +25,13 @@ std::string OutputFormatName(gaia::v1::OutputFormat format) {
     case gaia::v1::PNG: return "png";
     case gaia::v1::GAUSSIANS_F16: return "gaussians-f16";
     case gaia::v1::GAUSSIANS_F32: return "gaussians-f32";
+    case gaia::v1::GAUSSIANS_Q: return "gaussians-q";
     default: return "jpeg";
   }
 }
 
 bool IsImageFormat(gaia::v1::OutputFormat format) {
-  return format != gaia::v1::GAUSSIANS_F16 && format != gaia::v1::GAUSSIANS_F32;
+  return format != gaia::v1::GAUSSIANS_F16 && format != gaia::v1::GAUSSIANS_F32 && format != gaia::v1::GAUSSIANS_Q;
 }
 
 std::string FrameFileExtension(gaia::v1::OutputFormat format) {

@@ -7,10 +7,10 @@
 #include "client/avatar_client.h"
 #include "client/commands.h"
 #include "client/console.h"
+#include "client/gaussian_stream_decoder.h"
 #include "client/identity_choice.h"
 #include "client/output_format.h"
 #include "common/flame_frame.h"
-#include "core/encode/gaussian_buffer.h"
 #include "core/head/flame_params_json.h"
 #include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
@@ -28,19 +28,15 @@ struct RenderOptions {
 };
 
 // The static and dynamic parts must decode together; returns the number of Gaussians.
-absl::StatusOr<int> CheckGaussianPayloads(const std::string& static_payload,
+absl::StatusOr<int> CheckGaussianPayloads(gaia::v1::OutputFormat format, const std::string& static_payload,
                                           const std::string& dynamic_payload) {
-  absl::StatusOr<GaussianStaticPart> part = DecodeGaussianStatic(static_payload);
-  if (!part.ok()) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("gaussian_static: %s", part.status().message()));
-  }
-  const absl::Status applied =
-      ApplyGaussianDynamic(dynamic_payload, part->dynamic_index, part->cloud).status();
+  GaussianStreamDecoder decoder(format);
+  RETURN_IF_ERROR(decoder.SetStatic(static_payload));
+  const absl::Status applied = decoder.Apply(dynamic_payload).status();
   if (!applied.ok()) {
     return absl::InvalidArgumentError(absl::StrFormat("frame: %s", applied.message()));
   }
-  return part->cloud.size();
+  return decoder.cloud().size();
 }
 
 absl::Status WriteRendered(const RenderOptions& options, const gaia::v1::RenderResponse& response) {
@@ -48,7 +44,7 @@ absl::Status WriteRendered(const RenderOptions& options, const gaia::v1::RenderR
   std::string summary = absl::StrFormat("%dx%d", frame.width(), frame.height());
   if (!IsImageFormat(options.format)) {
     const std::string& static_payload = response.gaussian_static().payload();
-    ASSIGN_OR_RETURN(const int gaussians, CheckGaussianPayloads(static_payload, frame.payload()));
+    ASSIGN_OR_RETURN(const int gaussians, CheckGaussianPayloads(options.format, static_payload, frame.payload()));
     RETURN_IF_ERROR(WriteFileAtomically(options.out_path + ".static", static_payload, "--out"));
     summary = absl::StrFormat("%d Gaussians, %s.static", gaussians, options.out_path);
   }

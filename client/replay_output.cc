@@ -11,7 +11,8 @@
 
 namespace gaia::client {
 
-ReplayOutput::ReplayOutput(ReplayOutputOptions options) : options_(std::move(options)) {
+ReplayOutput::ReplayOutput(ReplayOutputOptions options)
+    : options_(std::move(options)), gaussians_(options_.format) {
   if (!options_.contact_sheet.empty()) sheet_.emplace(options_.track_frames);
   if (!options_.gif.empty()) gif_frames_.emplace(options_.track_frames);
 }
@@ -23,12 +24,7 @@ std::string ReplayOutput::FramePath(uint64_t sequence) const {
 }
 
 absl::Status ReplayOutput::OnGaussianStatic(const std::string& payload) {
-  absl::StatusOr<GaussianStaticPart> part = DecodeGaussianStatic(payload);
-  if (!part.ok()) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("gaussian_static: %s", part.status().message()));
-  }
-  static_part_ = std::move(*part);
+  RETURN_IF_ERROR(gaussians_.SetStatic(payload));
   if (options_.out_dir.empty()) return absl::OkStatus();
   return WriteFileAtomically((std::filesystem::path(options_.out_dir) / "static.bin").string(), payload, "--out");
 }
@@ -44,12 +40,11 @@ absl::Status ReplayOutput::OnFrame(uint64_t sequence, const std::string& payload
 }
 
 absl::Status ReplayOutput::CheckGaussianFrame(uint64_t sequence, const std::string& payload) {
-  if (!static_part_.has_value()) {
+  if (!gaussians_.has_static()) {
     return absl::InvalidArgumentError(
         absl::StrFormat("frame %d: arrived before the gaussian_static part", sequence));
   }
-  absl::StatusOr<uint64_t> buffer_sequence =
-      ApplyGaussianDynamic(payload, static_part_->dynamic_index, static_part_->cloud);
+  absl::StatusOr<uint64_t> buffer_sequence = gaussians_.Apply(payload);
   if (!buffer_sequence.ok()) {
     return absl::InvalidArgumentError(
         absl::StrFormat("frame %d: %s", sequence, buffer_sequence.status().message()));

@@ -17,7 +17,7 @@
 #include "absl/status/status.h"
 #include "client/replay_pictures.h"
 #include "client/stream_receiver.h"
-#include "core/encode/gaussian_buffer.h"
+#include "client/gaussian_stream_decoder.h"
 #include "gaia/v1/avatar.pb.h"
 
 namespace gaia::client {
@@ -50,7 +50,7 @@ class ReplayOutput : public StreamSink {
   absl::Status KeepThumbnails(uint64_t sequence, const std::string& payload);
 
   ReplayOutputOptions options_;
-  std::optional<GaussianStaticPart> static_part_;
+  GaussianStreamDecoder gaussians_;
   std::optional<ContactSheetFrames> sheet_;
   std::optional<GifFrames> gif_frames_;
 };

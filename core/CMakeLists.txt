@@ -14,7 +14,7 @@ gaia_core_library(util DEPS Eigen3::Eigen absl::status absl::statusor absl::stri
                             Threads::Threads)
 gaia_core_library(render DEPS gaia_util)
 gaia_core_library(io DEPS gaia_render nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB)
-gaia_core_library(encode DEPS gaia_render PRIVATE PkgConfig::OIIO ZLIB::ZLIB)
+gaia_core_library(encode DEPS gaia_render PRIVATE PkgConfig::OIIO ZLIB::ZLIB PkgConfig::ZSTD)
 gaia_core_library(head DEPS gaia_io)
 gaia_core_library(uv DEPS gaia_head)
 gaia_core_library(attributes DEPS gaia_uv)

@@ -16,7 +16,7 @@ FROM debian:bookworm-slim AS runtime
 RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libopenimageio2.4 libzip4 zlib1g libssl3 \
-      libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0 libdnnl2 \
+      libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0 libdnnl2 libzstd1 \
       ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/gaia --create-home gaia

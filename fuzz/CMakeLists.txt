@@ -62,5 +62,11 @@ add_executable(fuzz_request request_fuzz.cc ${PROJECT_SOURCE_DIR}/server/proto_c
 target_link_libraries(fuzz_request PRIVATE gaia_proto)
 gaia_fuzz_link(fuzz_request)
 
+# Raw Gaussian buffers (GAUSSIANS_F32/F16 and GAUSSIANS_Q): static parts and frames.
+add_executable(fuzz_gaussian_buffers gaussian_buffers_fuzz.cc ${PROJECT_SOURCE_DIR}/core/encode/gaussian_buffer.cc
+               ${PROJECT_SOURCE_DIR}/core/encode/gaussian_quantized.cc)
+target_link_libraries(fuzz_gaussian_buffers PRIVATE PkgConfig::ZSTD)
+gaia_fuzz_link(fuzz_gaussian_buffers)
+
 # Weight files (safetensors): the header JSON, dtypes, shapes and offsets.
 gaia_fuzz_parser(safetensors core/io/safetensors.h "ParseSafetensors(bytes)" ${PROJECT_SOURCE_DIR}/core/io/safetensors.cc)

@@ -6,7 +6,9 @@ each format, so libFuzzer starts from the parsers' accepting paths. Standard lib
   fuzz/make_corpus.py   (from the repository root; the output is committed)
 """
 
+import ctypes
 import io
+import math
 import pathlib
 import struct
 import subprocess
@@ -73,6 +75,41 @@ def safetensors(tensors, metadata=None):
     return struct.pack("<Q", len(text)) + text + data
 
 
+def zstd(data):
+    lib = ctypes.CDLL("libzstd.so.1")
+    lib.ZSTD_compressBound.restype = ctypes.c_size_t
+    lib.ZSTD_compress.restype = ctypes.c_size_t
+    out = ctypes.create_string_buffer(lib.ZSTD_compressBound(ctypes.c_size_t(len(data))))
+    n = lib.ZSTD_compress(out, ctypes.c_size_t(len(out)), data, ctypes.c_size_t(len(data)), 1)
+    return out.raw[:n]
+
+
+def gaussians_static(n, d, dtype):  # GAIAGS01, docs/gaussian-buffers.md
+    fmt = "f" if dtype == 1 else "e"
+    return (b"GAIAGS01" + struct.pack("<5I", 1, dtype, n, 1, len(d)) +
+            struct.pack("<%d%s" % (n * 16, fmt), *([0.01] * 3 * n + [0.5] * n + [0.1] * 12 * n)) +
+            struct.pack("<%dI" % len(d), *d))
+
+
+def gaussians_dynamic(n, d, dtype):  # GAIAGD01 version 2
+    fmt = "f" if dtype == 1 else "e"
+    values = [0.1] * 3 * n + [1, 0, 0, 0] * n + [0.02] * 3 * d + [0.7] * d + [0.2] * 12 * n
+    return b"GAIAGD01" + struct.pack("<4IQ", 2, dtype, n, d, 5) + struct.pack("<%d%s" % (len(values), fmt), *values)
+
+
+def gaussians_q_static(n, d):  # GAIAQS01
+    return (b"GAIAQS01" + struct.pack("<4I", 1, n, 1, len(d)) +
+            struct.pack("<%df" % (n * 20), *([1, 0, 0, 0] * n + [0.01] * 3 * n + [0.5] * n + [0.1] * 12 * n)) +
+            struct.pack("<%dI" % len(d), *d))
+
+
+def gaussians_q_frame(n, d):  # GAIAQD01: 16-bit positions, smallest-three rotations, 8-bit channels
+    body = bytes(range(6 * n)) + struct.pack("<%dI" % n, *([1 << 30] * n)) + bytes(7 * i % 256 for i in range(16 * d))
+    ranges = [math.log(0.005)] * 3 + [0.1] + [-1] * 12 + [math.log(0.02)] * 3 + [0.9] + [1] * 12
+    return (b"GAIAQD01" + struct.pack("<3IQ", 1, n, d, 9) + struct.pack("<6f", -0.1, -0.1, -0.1, 0.1, 0.1, 0.1) +
+            struct.pack("<32f", *ranges) + struct.pack("<I", len(body)) + zstd(body))
+
+
 def encode(message, text):
     return subprocess.run(["protoc", "--proto_path=" + str(ROOT / "proto"), "--encode=gaia.v1." + message,
                            "gaia/v1/avatar.proto"], input=text.encode(), capture_output=True, check=True).stdout
@@ -120,6 +157,11 @@ def seeds():
         "mapping.fc0.bias": ("F16", (2,), struct.pack("<2e", 0.5, -1)),
         "synthesis.b4.const": ("BF16", (1, 2), bytes([0x80, 0x3F, 0x00, 0xC0]))}, {"format": "gaia"})
     yield "safetensors", "empty", safetensors({})
+    # N = 8, D = 3: the fixed static part of fuzz/gaussian_buffers_fuzz.cc.
+    yield "gaussian_buffers", "f32_static", gaussians_static(8, [1, 4, 6], 1)
+    yield "gaussian_buffers", "f16_dynamic", gaussians_dynamic(8, 3, 2)
+    yield "gaussian_buffers", "q_static", gaussians_q_static(8, [1, 4, 6])
+    yield "gaussian_buffers", "q_frame", gaussians_q_frame(8, 3)
     for name, (kind, message, text) in REQUESTS.items():
         yield "request", name, bytes([kind]) + encode(message, text)
 

@@ -144,7 +144,7 @@ Executor::Next StreamCore::Setup() {
   auto identity = runtime_.IdentityFor(identity_id_);
   std::string static_payload;
   if (identity.ok()) {
-    session_.avatar = runtime_.NewAvatar(*identity, session_.output.gaussians());
+    session_.avatar = runtime_.NewAvatar(*identity);
     if (session_.output.gaussians()) static_payload = StaticGaussianPayload(session_);
   }
   std::lock_guard<std::mutex> lock(mu_);

@@ -53,10 +53,8 @@ absl::StatusOr<std::shared_ptr<const Identity>> AvatarRuntime::IdentityFor(const
   });
 }
 
-std::unique_ptr<Avatar> AvatarRuntime::NewAvatar(std::shared_ptr<const Identity> identity, bool gaussian_output) {
-  SkinningOptions skinning;
-  skinning.rotate_sh = !gaussian_output;
-  return model_->NewAvatar(std::move(identity), executor_->pool(), skinning);
+std::unique_ptr<Avatar> AvatarRuntime::NewAvatar(std::shared_ptr<const Identity> identity) {
+  return model_->NewAvatar(std::move(identity), executor_->pool(), SkinningOptions{});
 }
 
 ImageEncoding AvatarRuntime::Encoding(const std::string& identity_id, const OutputSpec& output) const {
@@ -95,7 +93,9 @@ void AvatarRuntime::FillModelInfo(v1::ModelInfo* out) const {
   out->set_max_resolution(options_.max_resolution);
   out->set_max_streams(options_.max_streams);
   out->set_max_message_bytes(options_.max_message_bytes);
-  for (v1::OutputFormat f : {v1::JPEG, v1::PNG, v1::GAUSSIANS_F32, v1::GAUSSIANS_F16}) out->add_output_formats(f);
+  for (v1::OutputFormat f : {v1::JPEG, v1::PNG, v1::GAUSSIANS_F32, v1::GAUSSIANS_F16, v1::GAUSSIANS_Q}) {
+    out->add_output_formats(f);
+  }
 }
 
 }  // namespace gaia

@@ -44,8 +44,9 @@ class AvatarRuntime {
 
   // Executor thread only. NOT_FOUND for an unregistered id; a cache miss regenerates.
   absl::StatusOr<std::shared_ptr<const Identity>> IdentityFor(const std::string& id);
-  // Gaussian outputs keep SH in world axes (so the identity-constant part stays constant).
-  std::unique_ptr<Avatar> NewAvatar(std::shared_ptr<const Identity> identity, bool gaussian_output);
+  // Every output, image or Gaussian, rotates SH band 1 with the head (SkinningOptions::rotate_sh),
+  // so a client rendering the buffers sees the server's image (docs/gaussian-buffers.md).
+  std::unique_ptr<Avatar> NewAvatar(std::shared_ptr<const Identity> identity);
   ImageEncoding Encoding(const std::string& identity_id, const OutputSpec& output) const;
 
   void FillIdentity(const std::string& id, const ServerIdentitySpec& spec, v1::Identity* out) const;

@@ -145,7 +145,7 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::Render(grpc::CallbackServerContext*
     if (!identity.ok()) return reactor->Finish(ToGrpc(identity.status()));
     StreamSession session;
     session.identity_id = request->identity_id();
-    session.avatar = runtime_.NewAvatar(*identity, output.gaussians());
+    session.avatar = runtime_.NewAvatar(*identity);
     session.output = output;
     session.camera = camera;
     session.encoding = runtime_.Encoding(session.identity_id, output);

@@ -31,8 +31,12 @@ absl::Status ProduceFrame(Executor& executor, StreamSession& s, const FlameParam
   std::string& payload = *frame.mutable_payload();
   if (s.output.gaussians()) {
     const auto start = Clock::now();
-    EncodeGaussianDynamic(cloud, s.avatar->rig().expression_gaussians, frame.sequence(), DTypeOf(s.output.format),
-                          payload);
+    const std::vector<int>& dynamic = s.avatar->rig().expression_gaussians;
+    if (s.output.format == v1::GAUSSIANS_Q) {
+      s.quantized.Encode(cloud, s.avatar->identity().lifted.rotations, dynamic, frame.sequence(), payload);
+    } else {
+      EncodeGaussianDynamic(cloud, dynamic, frame.sequence(), DTypeOf(s.output.format), payload);
+    }
     timings.set_render_ms(0);
     timings.set_encode_ms(MsSince(start));
     frame.set_width(0);
@@ -57,7 +61,17 @@ absl::Status ProduceFrame(Executor& executor, StreamSession& s, const FlameParam
 }
 
 std::string StaticGaussianPayload(StreamSession& s) {
-  return EncodeGaussianStatic(s.avatar->cloud(), s.avatar->rig().expression_gaussians, DTypeOf(s.output.format));
+  // The identity's canonical lift, whether or not a frame was animated first (Render encodes the
+  // static part after its frame).
+  const LiftedAttributes& lifted = s.avatar->identity().lifted;
+  GaussianCloud canonical(s.avatar->cloud().size(), s.avatar->cloud().sh_degree);
+  canonical.rotations = lifted.rotations;
+  canonical.scales = lifted.scales;
+  canonical.opacities = lifted.opacities;
+  canonical.sh = lifted.sh;
+  const std::vector<int>& dynamic = s.avatar->rig().expression_gaussians;
+  if (s.output.format == v1::GAUSSIANS_Q) return EncodeGaussianQuantizedStatic(canonical, dynamic);
+  return EncodeGaussianStatic(canonical, dynamic, DTypeOf(s.output.format));
 }
 
 }  // namespace gaia

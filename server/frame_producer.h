@@ -14,6 +14,7 @@
 #include "absl/status/status.h"
 #include "core/avatar/avatar.h"
 #include "core/encode/gaussian_buffer.h"
+#include "core/encode/gaussian_quantized.h"
 #include "core/encode/image_encoder.h"
 #include "core/render/camera.h"
 #include "core/render/render_types.h"
@@ -30,6 +31,7 @@ struct StreamSession {
   Camera camera;
   ImageEncoding encoding;
   RenderOutput render;
+  GaussianQuantizedEncoder quantized;  // GAUSSIANS_Q
   v1::Frame frame;  // the frame being produced
 };
 
@@ -37,7 +39,8 @@ struct StreamSession {
 // with the sequence and time code).
 absl::Status ProduceFrame(Executor& executor, StreamSession& session, const FlameParams& params, v1::Frame& frame);
 
-// The identity-constant Gaussian part of a session (GAUSSIANS_* outputs).
+// The identity-constant Gaussian part of a session (GAUSSIANS_* outputs; GAUSSIANS_Q: the
+// identity's canonical lift, gaussian_quantized.h).
 std::string StaticGaussianPayload(StreamSession& session);
 
 GaussianDType DTypeOf(v1::OutputFormat format);

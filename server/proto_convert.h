@@ -30,7 +30,9 @@ struct OutputSpec {
   int width = 512, height = 512;
   int jpeg_quality = 90;
   Vec3f background = Vec3f::Ones();
-  bool gaussians() const { return format == v1::GAUSSIANS_F32 || format == v1::GAUSSIANS_F16; }
+  bool gaussians() const {
+    return format == v1::GAUSSIANS_F32 || format == v1::GAUSSIANS_F16 || format == v1::GAUSSIANS_Q;
+  }
 };
 
 absl::StatusOr<ServerIdentitySpec> SpecFromProto(const v1::IdentitySpec& proto, const ServerLimits& limits);

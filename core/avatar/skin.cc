@@ -3,21 +3,12 @@
 #include <array>
 
 #include "core/avatar/polar_rotation.h"
+#include "core/render/sh_rotation.h"
 
 namespace gaia {
 namespace {
 
 constexpr int kChunk = 2048;
-
-// Band 1 of degree-1 SH rotated by R: colour = C1·d·v with v = (−k3, −k1, k2) per channel.
-void RotateShBand1(const Mat3f& r, const float* in, float* out) {
-  for (int c = 0; c < 3; ++c) {
-    const Vec3f rv = r * Vec3f(-in[9 + c], -in[3 + c], in[6 + c]);
-    out[3 + c] = -rv.y();
-    out[6 + c] = rv.z();
-    out[9 + c] = -rv.x();
-  }
-}
 
 void StoreRotation(const Eigen::Quaternionf& q, int g, GaussianCloud& cloud) {
   float* out = cloud.rotations.data() + 4 * static_cast<size_t>(g);

@@ -11,7 +11,9 @@ namespace {
 
 constexpr char kStaticMagic[8] = {'G', 'A', 'I', 'A', 'G', 'S', '0', '1'};
 constexpr char kDynamicMagic[8] = {'G', 'A', 'I', 'A', 'G', 'D', '0', '1'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kStaticVersion = 1;
+// Version 2: every Gaussian's SH in every frame (band 1 turns with the head, as in the images).
+constexpr uint32_t kDynamicVersion = 2;
 
 // x86-64 is little-endian, so the in-memory bytes are the wire bytes.
 template <typename T>
@@ -79,7 +81,7 @@ absl::StatusOr<GaussianDType> CheckedDType(uint32_t v, const char* part) {
 std::string EncodeGaussianStatic(const GaussianCloud& cloud, const std::vector<int>& dynamic_index,
                                  GaussianDType dtype) {
   std::string out(kStaticMagic, 8);
-  Put(out, kVersion);
+  Put(out, kStaticVersion);
   Put(out, static_cast<uint32_t>(dtype));
   Put(out, static_cast<uint32_t>(cloud.size()));
   Put(out, static_cast<uint32_t>(cloud.sh_degree));
@@ -93,9 +95,8 @@ std::string EncodeGaussianStatic(const GaussianCloud& cloud, const std::vector<i
 
 void EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<int>& dynamic_index, uint64_t sequence,
                            GaussianDType dtype, std::string& out) {
-  const int k3 = cloud.sh_coefficients() * 3;
   out.assign(kDynamicMagic, 8);
-  Put(out, kVersion);
+  Put(out, kDynamicVersion);
   Put(out, static_cast<uint32_t>(dtype));
   Put(out, static_cast<uint32_t>(cloud.size()));
   Put(out, static_cast<uint32_t>(dynamic_index.size()));
@@ -104,7 +105,7 @@ void EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<int>& d
   PutValues(out, cloud.rotations.data(), cloud.rotations.size(), dtype);
   for (int g : dynamic_index) PutValues(out, cloud.scales.data() + 3 * g, 3, dtype);
   for (int g : dynamic_index) PutValues(out, cloud.opacities.data() + g, 1, dtype);
-  for (int g : dynamic_index) PutValues(out, cloud.sh.data() + static_cast<size_t>(k3) * g, k3, dtype);
+  PutValues(out, cloud.sh.data(), cloud.sh.size(), dtype);
 }
 
 absl::StatusOr<GaussianStaticPart> DecodeGaussianStatic(std::string_view bytes) {
@@ -114,7 +115,9 @@ absl::StatusOr<GaussianStaticPart> DecodeGaussianStatic(std::string_view bytes) 
   if (!r.Get(version) || !r.Get(dtype_value) || !r.Get(n) || !r.Get(degree) || !r.Get(d)) {
     return Bad("static", "truncated header");
   }
-  if (version != kVersion) return Bad("static", absl::StrFormat("version %d, expected %d", version, kVersion));
+  if (version != kStaticVersion) {
+    return Bad("static", absl::StrFormat("version %d, expected %d", version, kStaticVersion));
+  }
   auto dtype = CheckedDType(dtype_value, "static");
   if (!dtype.ok()) return dtype.status();
   if (degree > static_cast<uint32_t>(kMaxShDegree)) return Bad("static", absl::StrFormat("sh_degree %d > 3", degree));
@@ -150,19 +153,20 @@ absl::StatusOr<uint64_t> ApplyGaussianDynamic(std::string_view bytes, const std:
   if (!r.Get(version) || !r.Get(dtype_value) || !r.Get(n) || !r.Get(d) || !r.Get(sequence)) {
     return Bad("dynamic", "truncated header");
   }
-  if (version != kVersion) return Bad("dynamic", absl::StrFormat("version %d, expected %d", version, kVersion));
+  if (version != kDynamicVersion) {
+    return Bad("dynamic", absl::StrFormat("version %d, expected %d", version, kDynamicVersion));
+  }
   auto dtype = CheckedDType(dtype_value, "dynamic");
   if (!dtype.ok()) return dtype.status();
   if (n != static_cast<uint32_t>(cloud.size()) || d != dynamic_index.size()) {
     return Bad("dynamic", absl::StrFormat("N = %d, D = %d do not match the static part (%d, %d)", n, d,
                                           cloud.size(), dynamic_index.size()));
   }
-  const int k3 = cloud.sh_coefficients() * 3;
   bool ok = r.GetValues(cloud.positions.data(), cloud.positions.size(), *dtype) &&
             r.GetValues(cloud.rotations.data(), cloud.rotations.size(), *dtype);
   for (int g : dynamic_index) ok = ok && r.GetValues(cloud.scales.data() + 3 * g, 3, *dtype);
   for (int g : dynamic_index) ok = ok && r.GetValues(cloud.opacities.data() + g, 1, *dtype);
-  for (int g : dynamic_index) ok = ok && r.GetValues(cloud.sh.data() + static_cast<size_t>(k3) * g, k3, *dtype);
+  ok = ok && r.GetValues(cloud.sh.data(), cloud.sh.size(), *dtype);
   if (!ok) return Bad("dynamic", "truncated arrays");
   if (!r.AtEnd()) return Bad("dynamic", "trailing bytes");
   return sequence;

@@ -2,14 +2,14 @@
 //
 // Raw Gaussian buffers of a stream (docs/gaussian-buffers.md): a little-endian structure of
 // arrays in float32 or float16. The identity-constant part (GaussianStatic) is sent once; each
-// frame then carries only what changes (GaussianDynamic): every Gaussian's position and rotation,
-// and scale, opacity and SH of the "dynamic" Gaussians (those the expression can change, listed
-// in the static part).
+// frame then carries what changes (GaussianDynamic): every Gaussian's position, rotation and SH
+// (band 1 turns with each Gaussian's skinning rotation, as in the server's images), and scale and
+// opacity of the "dynamic" Gaussians (those the expression can change, listed in the static part).
 //
 //   static  "GAIAGS01" u32 version=1 u32 dtype(1 f32, 2 f16) u32 N u32 sh_degree u32 D
 //           scales[N,3] opacities[N] sh[N,K,3] dynamic_index[D] (u32)
-//   dynamic "GAIAGD01" u32 version=1 u32 dtype u32 N u32 D u64 sequence
-//           positions[N,3] rotations[N,4] (w,x,y,z) scales[D,3] opacities[D] sh[D,K,3]
+//   dynamic "GAIAGD01" u32 version=2 u32 dtype u32 N u32 D u64 sequence
+//           positions[N,3] rotations[N,4] (w,x,y,z) scales[D,3] opacities[D] sh[N,K,3]
 //
 // Values are as in GaussianCloud (linear scales, unit quaternions, opacities in [0, 1], SH
 // coefficient-major with RGB triples, K = (degree + 1)²). Payloads larger than a message allows

@@ -33,7 +33,7 @@ void ExportPly(AvatarRuntime& runtime, const std::string& request_json, std::fun
   runtime.executor().Post([&runtime, id = request.identity_id(), params = *std::move(params), done = std::move(done)] {
     auto identity = runtime.IdentityFor(id);
     if (!identity.ok()) return done(Error(404, std::string(identity.status().message())));
-    std::unique_ptr<Avatar> avatar = runtime.NewAvatar(*identity, /*gaussian_output=*/false);
+    std::unique_ptr<Avatar> avatar = runtime.NewAvatar(*identity);
     auto ply = SerializeGaussianPly(avatar->Animate(params));
     done(ply.ok() ? PlyReply{200, "application/octet-stream", *std::move(ply)}
                   : Error(500, std::string(ply.status().message())));

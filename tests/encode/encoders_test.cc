@@ -89,6 +89,7 @@ TEST(GaussianBuffer, Float32RoundTripIsExact) {
   GaussianCloud moved = cloud;
   for (float& p : moved.positions) p += 0.5f;
   for (int g : dynamic) moved.opacities[g] = 0.123f;
+  for (float& v : moved.sh) v = -v;  // band 1 turns with the head: every Gaussian's SH every frame
   auto seq = ApplyGaussianDynamic(EncodeGaussianDynamic(moved, dynamic, 42, GaussianDType::kF32), part->dynamic_index,
                                   part->cloud);
   ASSERT_TRUE(seq.ok()) << seq.status();
@@ -96,6 +97,7 @@ TEST(GaussianBuffer, Float32RoundTripIsExact) {
   EXPECT_EQ(part->cloud.positions, moved.positions);
   EXPECT_EQ(part->cloud.rotations, moved.rotations);
   EXPECT_EQ(part->cloud.opacities, moved.opacities);
+  EXPECT_EQ(part->cloud.sh, moved.sh);
 }
 
 TEST(GaussianBuffer, Float16StaysWithinHalfPrecision) {

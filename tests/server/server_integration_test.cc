@@ -193,7 +193,7 @@ TEST(ServerIntegration, GaussianBuffersMatchTheInProcessPipelineBitForBit) {
   spec.beta = {0.3f, -0.2f};
   auto identity = CreateIdentity(**rig, generator, spec, &pool);
   ASSERT_TRUE(identity.ok());
-  Avatar avatar(*rig, *identity, generator, &pool, SkinningOptions{.rotate_sh = false});
+  Avatar avatar(*rig, *identity, generator, &pool);
   for (size_t f = 0; f < frames.size(); ++f) {
     FlameParams params;
     params.expr = {frames[f].expr().begin(), frames[f].expr().end()};

@@ -1,0 +1,71 @@
+// File: gaussian_quantized.h
+//
+// GAUSSIANS_Q (docs/gaussian-buffers.md): a quantized, zstd-coded per-frame Gaussian buffer.
+// The static part (sent once, float32) carries the identity-constant attributes in canonical
+// space: each Gaussian's template rotation q_T, scale, opacity and unrotated SH, and the dynamic
+// index. Each frame carries
+//
+//   positions   16-bit fixed point in the frame's bounding box, per axis
+//   rotations   smallest-three in 32 bits (2-bit index of the largest component, 3 × 10 bits)
+//   dynamic     log scale, opacity and canonical SH of the D dynamic Gaussians, 8 bits each
+//               with a per-frame [lo, hi] per channel
+//
+// each array delta-coded along the Gaussian order and split into byte planes, then zstd. The
+// decoder turns SH band 1 of every Gaussian by its skinning rotation R = q ⊗ q_T⁻¹ (the rotation
+// the server's image path applies), so the decoded cloud renders as the server's image.
+//
+//   GaussianQuantizedEncoder encoder;
+//   std::string s = EncodeGaussianQuantizedStatic(canonical, dynamic_index);   // once
+//   encoder.Encode(frame_cloud, canonical.rotations, dynamic_index, sequence, payload);
+//   ASSIGN_OR_RETURN(GaussianQuantizedStatic part, DecodeGaussianQuantizedStatic(s));
+//   ASSIGN_OR_RETURN(uint64_t seq, ApplyGaussianQuantized(payload, part, cloud));
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/render/gaussian_cloud.h"
+
+namespace gaia {
+
+// `canonical`: the identity's Gaussians before skinning (rotations q_T, SH unrotated; positions
+// unused). SH degree 1.
+std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const std::vector<int>& dynamic_index);
+
+// Reused across a stream's frames (its buffers and zstd context), so a steady stream allocates
+// nothing per frame.
+class GaussianQuantizedEncoder {
+ public:
+  GaussianQuantizedEncoder();
+  ~GaussianQuantizedEncoder();
+  GaussianQuantizedEncoder(GaussianQuantizedEncoder&&) noexcept;
+  GaussianQuantizedEncoder& operator=(GaussianQuantizedEncoder&&) noexcept;
+
+  // `frame`: the posed cloud (SH band 1 turned); `canonical_rotations` [N, 4] q_T.
+  void Encode(const GaussianCloud& frame, const std::vector<float>& canonical_rotations,
+              const std::vector<int>& dynamic_index, uint64_t sequence, std::string& out);
+
+ private:
+  struct Context;
+  std::unique_ptr<Context> context_;
+  std::vector<uint8_t> body_;
+};
+
+// A decoded static part: the canonical cloud (positions zero) and the dynamic index.
+struct GaussianQuantizedStatic {
+  GaussianCloud canonical;
+  std::vector<int> dynamic_index;
+};
+absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::string_view bytes);
+
+// Decodes a frame into `cloud` (resized to N, SH degree 1): positions, rotations, the dynamic
+// Gaussians' scale, opacity and SH (stored into `part.canonical` too), and every Gaussian's SH with
+// band 1 turned by R = q ⊗ q_T⁻¹. Returns the sequence; INVALID_ARGUMENT naming the problem.
+absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, GaussianQuantizedStatic& part,
+                                                GaussianCloud& cloud);
+
+}  // namespace gaia

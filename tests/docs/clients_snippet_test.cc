@@ -1,0 +1,93 @@
+// The Python GAUSSIANS_Q decoder printed in docs/clients.md, run as printed
+// (tests/docs/run_clients_snippet.py) on a frame of the C++ encoder: it decodes the same
+// Gaussians as ApplyGaussianQuantized, every field within float rounding, and the same sequence.
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include <Eigen/Geometry>
+
+#include "core/encode/gaussian_quantized.h"
+#include "core/render/sh_rotation.h"
+#include "core/util/rng.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/test_util.h"
+
+namespace gaia {
+namespace {
+
+void Store(const Eigen::Quaternionf& q, float* out) {
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
+
+Eigen::Quaternionf RandomRotation(SplitMix64& rng) {
+  return Eigen::Quaternionf(static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()),
+                            static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()))
+      .normalized();
+}
+
+TEST(ClientsSnippet, PythonGaussiansQDecoderMatchesTheCppDecoder) {
+  const int n = 700;
+  SplitMix64 rng(11);
+  GaussianCloud canonical(n, 1), frame(n, 1);
+  std::vector<int> dynamic;
+  for (int g = 0; g < n; ++g) {
+    Store(RandomRotation(rng), canonical.rotations.data() + 4 * g);
+    for (int i = 0; i < 3; ++i) canonical.scales[3 * g + i] = static_cast<float>(std::exp(rng.Uniform(-7, -3)));
+    canonical.opacities[g] = static_cast<float>(rng.Uniform());
+    for (int i = 0; i < 12; ++i) canonical.sh[12 * g + i] = static_cast<float>(rng.Uniform(-1, 1));
+    if (g % 4 == 1) dynamic.push_back(g);
+  }
+  frame = canonical;
+  for (float& p : frame.positions) p = static_cast<float>(rng.Uniform(-0.3, 0.3));
+  for (int g : dynamic) frame.opacities[g] = static_cast<float>(rng.Uniform());
+  for (int g = 0; g < n; ++g) {
+    const float* q_t = canonical.rotations.data() + 4 * g;
+    const Eigen::Quaternionf r = RandomRotation(rng);
+    Store(r * Eigen::Quaternionf(q_t[0], q_t[1], q_t[2], q_t[3]), frame.rotations.data() + 4 * g);
+    RotateShBand1(r.toRotationMatrix(), canonical.sh.data() + 12 * g, frame.sh.data() + 12 * g);
+  }
+  GaussianQuantizedEncoder encoder;
+  std::string payload;
+  encoder.Encode(frame, canonical.rotations, dynamic, 314, payload);
+  const std::string static_bytes = EncodeGaussianQuantizedStatic(canonical, dynamic);
+  auto part = DecodeGaussianQuantizedStatic(static_bytes);
+  ASSERT_TRUE(part.ok()) << part.status();
+  GaussianCloud want;
+  ASSERT_TRUE(ApplyGaussianQuantized(payload, *part, want).ok());
+
+  const auto dir = ScratchDir();
+  std::ofstream(dir / "static.bin", std::ios::binary) << static_bytes;
+  std::ofstream(dir / "frame.bin", std::ios::binary) << payload;
+  const CommandResult r = RunCommand(
+      GAIA_PYTHON, std::string(GAIA_SOURCE_DIR) + "/tests/docs/run_clients_snippet.py " + GAIA_SOURCE_DIR +
+                       "/docs/clients.md " + (dir / "static.bin").string() + " " + (dir / "frame.bin").string() +
+                       " " + (dir / "out.f32").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::HasSubstr("sequence 314"));
+  std::ifstream in(dir / "out.f32", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<float> got(bytes.size() / 4);
+  std::memcpy(got.data(), bytes.data(), got.size() * 4);
+  size_t o = 0;
+  for (const auto& [name, v, tolerance] : std::vector<std::tuple<std::string, const std::vector<float>*, float>>{
+           {"positions", &want.positions, 1e-6f},
+           {"rotations", &want.rotations, 1e-6f},
+           {"scales", &want.scales, 1e-6f},
+           {"opacities", &want.opacities, 1e-6f},
+           {"sh", &want.sh, 1e-5f}}) {
+    ASSERT_LE(o + v->size(), got.size()) << name;
+    for (size_t i = 0; i < v->size(); ++i) {
+      ASSERT_NEAR(got[o + i], (*v)[i], tolerance * (1 + std::abs((*v)[i]))) << name << "[" << i << "]";
+    }
+    o += v->size();
+  }
+  EXPECT_EQ(o, got.size());
+}
+
+}  // namespace
+}  // namespace gaia
