@@ -37,6 +37,30 @@ inline int64_t RssKib(pid_t pid) {
   return -1;
 }
 
+// VmRSS of `pid` once it has stopped changing (the same for 3 samples 100 ms apart, at most 3 s):
+// work that ends just after its response (a request's buffers freed) is not caught halfway.
+inline int64_t SettledRssKib(pid_t pid) {
+  int64_t last = RssKib(pid);
+  for (int same = 0, tries = 0; same < 3 && tries < 30; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const int64_t now = RssKib(pid);
+    same = now == last ? same + 1 : 0;
+    last = now;
+  }
+  return last;
+}
+
+// Whether process `pid` runs with AddressSanitizer's or ThreadSanitizer's runtime (the asan and
+// tsan checks of tests/reliability/run.sh): their shadow memory and ASan's quarantine of freed
+// blocks make resident memory no measure of what the program keeps.
+inline bool RunsUnderSanitizer(pid_t pid) {
+  std::ifstream maps("/proc/" + std::to_string(pid) + "/maps");
+  for (std::string line; std::getline(maps, line);) {
+    if (line.find("/libasan.so") != std::string::npos || line.find("/libtsan.so") != std::string::npos) return true;
+  }
+  return false;
+}
+
 // The body of GET http://127.0.0.1:port/path (HTTP/1.0: the server closes after the response).
 inline std::string HttpGet(int port, const std::string& path) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
