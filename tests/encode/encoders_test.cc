@@ -91,6 +91,7 @@ TEST(GaussianBuffer, Float32RoundTripIsExact) {
   GaussianCloud moved = cloud;
   for (float& p : moved.positions) p += 0.5f;
   for (int g : dynamic) moved.opacities[g] = 0.123f;
+  for (float& v : moved.sh) v = -v;  // band 1 turns with the head: every Gaussian's SH every frame
   auto seq = ApplyGaussianDynamic(EncodeGaussianDynamic(moved, dynamic, 42, GaussianDType::kF32), part->dynamic_index,
                                   part->cloud);
   ASSERT_TRUE(seq.ok()) << seq.status();
@@ -98,6 +99,7 @@ TEST(GaussianBuffer, Float32RoundTripIsExact) {
   EXPECT_EQ(part->cloud.positions, moved.positions);
   EXPECT_EQ(part->cloud.rotations, moved.rotations);
   EXPECT_EQ(part->cloud.opacities, moved.opacities);
+  EXPECT_EQ(part->cloud.sh, moved.sh);
 }
 
 // IEEE binary16 bits → float, written from the format (1 sign, 5 exponent bits with bias 15,
@@ -146,6 +148,7 @@ TEST(GaussianBuffer, Float16IsWithinHalfPrecisionInEveryField) {
     frame.opacities[g] = 0.25f + 0.001f * static_cast<float>(g);
     for (int k = 0; k < 12; ++k) frame.sh[12 * g + k] = -0.5f * frame.sh[12 * g + k];
   }
+  for (int i = 0; i < frame.size(); ++i) frame.sh[12 * i + 3] += 0.125f;  // band 1 of every Gaussian turns
   frame.positions[5] = 3e-6f;
   frame.sh[12 * 150 + 4] = -1e-5f;
   const std::string s16 = EncodeGaussianStatic(first, dynamic, GaussianDType::kF16);
@@ -166,7 +169,8 @@ TEST(GaussianBuffer, Float16IsWithinHalfPrecisionInEveryField) {
   ExpectWithinHalfPrecision(got.sh.data(), frame.sh.data(), frame.sh.size(), "sh");
 
   // The decoder agrees with the documented layout, read here from the bytes: dynamic header
-  // 8 + 4·4 + 8 bytes, then positions[N][3], rotations[N][4], scales[D][3], opacities[D], sh[D][K][3].
+  // 8 + 4·4 + 8 bytes, then positions[N][3], rotations[N][4], scales[D][3], opacities[D], sh[N][K][3]
+  // (version 2: every Gaussian's SH, band 1 turning with the head).
   const size_t n = 300, d = dynamic.size();
   size_t at = 32;
   EXPECT_EQ(HalvesAt(d16, at, 3 * n), got.positions);
@@ -174,15 +178,13 @@ TEST(GaussianBuffer, Float16IsWithinHalfPrecisionInEveryField) {
   EXPECT_EQ(HalvesAt(d16, at, 4 * n), got.rotations);
   at += 2 * 4 * n;
   const std::vector<float> scales = HalvesAt(d16, at, 3 * d), opacities = HalvesAt(d16, at + 6 * d, d);
-  const std::vector<float> sh = HalvesAt(d16, at + 8 * d, 12 * d);
-  EXPECT_EQ(at + 8 * d + 24 * d, d16.size());
+  EXPECT_EQ(HalvesAt(d16, at + 8 * d, 12 * n), got.sh);
+  EXPECT_EQ(at + 8 * d + 24 * n, d16.size());
   for (size_t j = 0; j < d; ++j) {
     const int g = dynamic[j];
     EXPECT_EQ(std::vector<float>(scales.begin() + 3 * j, scales.begin() + 3 * j + 3),
               std::vector<float>(got.scales.begin() + 3 * g, got.scales.begin() + 3 * g + 3));
     EXPECT_EQ(opacities[j], got.opacities[g]);
-    EXPECT_EQ(std::vector<float>(sh.begin() + 12 * j, sh.begin() + 12 * j + 12),
-              std::vector<float>(got.sh.begin() + 12 * g, got.sh.begin() + 12 * g + 12));
   }
 }
 

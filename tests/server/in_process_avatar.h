@@ -1,8 +1,9 @@
 // File: in_process_avatar.h — what gaia-server should send for one identity, computed in the test
 // process by the offline tools' pipeline (tools/avatar_scene.h) at the server's UV resolution: the
-// posed Gaussians of a frame (SH in world axes, as Gaussian outputs keep it) and the image of a
-// frame as the 8-bit pixels a PNG stores. Frames and cameras are built by the tests themselves,
-// not through server/proto_convert, so a wrong field mapping there shows as a difference.
+// posed Gaussians of a frame (SH band 1 turned with the head, as every output carries it:
+// docs/gaussian-buffers.md) and the image of a frame as the 8-bit pixels a PNG stores. Frames and
+// cameras are built by the tests themselves, not through server/proto_convert, so a wrong field
+// mapping there shows as a difference.
 //
 //   auto expected = InProcessAvatar::Create(64, {.seed = 5});
 //   client::Rgb8Image want = expected->Image(params, camera, background);
@@ -93,7 +94,7 @@ class InProcessAvatar {
       return nullptr;
     }
     std::unique_ptr<InProcessAvatar> a(new InProcessAvatar());
-    a->gaussian_avatar_ = (*scene)->NewAvatar(*identity, SkinningOptions{.rotate_sh = false});
+    a->gaussian_avatar_ = (*scene)->NewAvatar(*identity);
     a->image_avatar_ = (*scene)->NewAvatar(*identity);
     a->scene_ = *std::move(scene);
     return a;

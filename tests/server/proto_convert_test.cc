@@ -75,7 +75,7 @@ TEST(ProtoConvert, OutputFromProtoMapsEveryFieldAndEchoesIt) {
   v1::OutputConfig echo;
   OutputToProto(*o, &echo);
   EXPECT_EQ(echo.SerializeAsString(), p.SerializeAsString());
-  for (v1::OutputFormat format : {v1::JPEG, v1::GAUSSIANS_F32, v1::GAUSSIANS_F16}) {
+  for (v1::OutputFormat format : {v1::JPEG, v1::GAUSSIANS_F32, v1::GAUSSIANS_F16, v1::GAUSSIANS_Q}) {
     p.set_format(format);
     EXPECT_EQ(OutputFromProto(p, Limits(), "config.output")->format, format);
   }
