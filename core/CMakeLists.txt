@@ -12,3 +12,8 @@ find_path(DNNL_INCLUDE_DIR dnnl.hpp REQUIRED)
 find_library(DNNL_LIBRARY dnnl REQUIRED)
 target_include_directories(gaia_core SYSTEM PRIVATE ${DNNL_INCLUDE_DIR})
 target_link_libraries(gaia_core PRIVATE ${DNNL_LIBRARY})
+# core/face sets the OpenMP thread count of its oneDNN calls (libdnnl's own runtime, libgomp).
+target_link_libraries(gaia_core PRIVATE gomp)
+# core/face matches tfjs' float32 arithmetic op by op: no multiply-add contraction there.
+file(GLOB GAIA_FACE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/face/*.cc)
+set_source_files_properties(${GAIA_FACE_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
