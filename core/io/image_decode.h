@@ -8,8 +8,10 @@
 // premultiplied (the file's own samples, as a tfjs tensor of pngjs' first three channels);
 // 16-bit samples are scaled to 8 bits. An EXIF orientation tag is applied, so the pixels are
 // upright the way a browser shows the photo.
-// Every failure is INVALID_ARGUMENT starting "image: " and saying why: empty, too many bytes,
-// not a JPEG or PNG, too many pixels, or corrupt (with the decoder's own message).
+// A PNG's chunks must lie inside the bytes up to IEND (a truncated upload says so). Only the
+// magic's own OpenImageIO reader runs (no fallback to other formats). Every failure is
+// INVALID_ARGUMENT starting "image: " and saying why: empty, too many bytes, not a JPEG or PNG,
+// too many pixels, truncated, or corrupt (with the decoder's own message).
 //
 //   ASSIGN_OR_RETURN(Rgb8Image photo, DecodeImage(bytes));
 //   const uint8_t* p = photo.Pixel(x, y);   // p[0..2] = R, G, B

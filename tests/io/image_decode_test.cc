@@ -124,11 +124,16 @@ void ExpectInvalid(std::span<const uint8_t> bytes, const std::string& reason, co
 TEST(ImageDecode, BadInputIsInvalidArgumentWithTheReason) {
   ExpectInvalid({}, "no bytes");
   ExpectInvalid(Bytes("GIF89a........"), "unsupported format: not a JPEG or PNG (first bytes 4749463839612e2e)");
-  ExpectInvalid(Bytes(std::string("\x89PNG\r\n\x1a\n", 8) + "garbage"), "corrupt PNG");
+  ExpectInvalid(Bytes(std::string("\x89PNG\r\n\x1a\n", 8) + "garbage"),
+                "corrupt PNG: truncated at byte 8 (no IEND chunk)");
   ExpectInvalid(Bytes(std::string("\xff\xd8\xff\xe0", 4)), "corrupt JPEG");
   const std::vector<uint8_t> rgb = Gradient(40, 30, 3);
   const std::string png = Encode("t.png", 40, 30, 3, OIIO::TypeDesc::UINT8, rgb.data());
-  ExpectInvalid(Bytes(png.substr(0, png.size() / 2)), "corrupt PNG");
+  ExpectInvalid(Bytes(png.substr(0, png.size() / 2)), "corrupt PNG: truncated: chunk 'IDAT' at byte ");
+  // Whole chunks, damaged pixel data: libpng's own error.
+  std::string damaged = png;
+  damaged[damaged.find("IDAT") + 12] ^= 0x5a;
+  ExpectInvalid(Bytes(damaged), "corrupt PNG: ");
   ExpectInvalid(Bytes(png), std::to_string(png.size()) + " bytes exceed the limit of 100 bytes", {.max_bytes = 100});
   ExpectInvalid(Bytes(png), "40×30 pixels exceed the limit of 32 per side", {.max_side = 32});
 }
