@@ -62,3 +62,11 @@ gaia_fuzz_link(fuzz_request)
 
 # Weight files (safetensors): the header JSON, dtypes, shapes and offsets.
 gaia_fuzz_parser(safetensors core/io/safetensors.h "ParseSafetensors(bytes)" ${PROJECT_SOURCE_DIR}/core/io/safetensors.cc)
+
+# Face-model weights (tfjs manifest + shards, core/face/tfjs_weights): manifest, NUL, shard bytes.
+add_executable(fuzz_tfjs_weights tfjs_weights_fuzz.cc ${PROJECT_SOURCE_DIR}/core/face/tfjs_weights.cc)
+gaia_fuzz_link(fuzz_tfjs_weights)
+
+# User photos: JPEG/PNG bytes → RGB8 through OpenImageIO from memory, with the default limits.
+gaia_fuzz_parser(image_decode core/io/image_decode.h "DecodeImage(bytes)" ${PROJECT_SOURCE_DIR}/core/io/image_decode.cc)
+target_link_libraries(fuzz_image_decode PRIVATE PkgConfig::OIIO)

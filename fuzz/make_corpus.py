@@ -6,11 +6,14 @@ each format, so libFuzzer starts from the parsers' accepting paths. Standard lib
   fuzz/make_corpus.py   (from the repository root; the output is committed)
 """
 
+import base64
 import io
+import json
 import pathlib
 import struct
 import subprocess
 import zipfile
+import zlib
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CORPUS = ROOT / "fuzz" / "corpus"
@@ -73,6 +76,41 @@ def safetensors(tensors, metadata=None):
     return struct.pack("<Q", len(text)) + text + data
 
 
+def tfjs_weights(groups):
+    """groups: [(paths, [(name, shape, dtype, quantization or None)], shard bytes)] → manifest NUL shard
+    (the fuzz target hands the bytes after the NUL to every shard path)."""
+    manifest = [{"paths": paths, "weights": [dict(name=n, shape=list(shape), dtype=d, **({"quantization": q} if q else {}))
+                                             for n, shape, d, q in weights]} for paths, weights, _ in groups]
+    return json.dumps(manifest).encode() + b"\0" + b"".join(shard for _, _, shard in groups)
+
+
+def png(width, height, channels, bit_depth, samples):
+    """A PNG (filter 0 rows, one IDAT) of the given samples, row-major."""
+    colour = {1: 0, 2: 4, 3: 2, 4: 6}[channels]
+    fmt = ">%dH" if bit_depth == 16 else ">%dB"
+    row = width * channels
+    raw = b"".join(b"\0" + struct.pack(fmt % row, *samples[y * row:(y + 1) * row]) for y in range(height))
+
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, bit_depth, colour, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+# An 8×6 gradient JPEG (quality 75) with EXIF Orientation 6, made once with Pillow 9.4:
+#   im = Image.new("RGB", (8, 6)); im.putpixel((x, y), (30x, 40y, 128)); exif[0x0112] = 6; im.save(b, "JPEG", ...)
+JPEG_ORIENTED = base64.b64decode(
+    "/9j/4AAQSkZJRgABAQAAAQABAAD/4QAiRXhpZgAATU0AKgAAAAgAAQESAAMAAAABAAYAAAAAAAD/2wBDAAgGBgcGBQgHBwcJCQgKDBQNDAsLDBkS"
+    "Ew8UHRofHh0aHBwgJC4nICIsIxwcKDcpLDAxNDQ0Hyc5PTgyPC4zNDL/2wBDAQkJCQwLDBgNDRgyIRwhMjIyMjIyMjIyMjIyMjIyMjIyMjIyMjIy"
+    "MjIyMjIyMjIyMjIyMjIyMjIyMjIyMjIyMjL/wAARCAAGAAgDASIAAhEBAxEB/8QAHwAAAQUBAQEBAQEAAAAAAAAAAAECAwQFBgcICQoL/8QAtRAA"
+    "AgEDAwIEAwUFBAQAAAF9AQIDAAQRBRIhMUEGE1FhByJxFDKBkaEII0KxwRVS0fAkM2JyggkKFhcYGRolJicoKSo0NTY3ODk6Q0RFRkdISUpTVFVW"
+    "V1hZWmNkZWZnaGlqc3R1dnd4eXqDhIWGh4iJipKTlJWWl5iZmqKjpKWmp6ipqrKztLW2t7i5usLDxMXGx8jJytLT1NXW19jZ2uHi4+Tl5ufo6erx"
+    "8vP09fb3+Pn6/8QAHwEAAwEBAQEBAQEBAQAAAAAAAAECAwQFBgcICQoL/8QAtREAAgECBAQDBAcFBAQAAQJ3AAECAxEEBSExBhJBUQdhcRMiMoEI"
+    "FEKRobHBCSMzUvAVYnLRChYkNOEl8RcYGRomJygpKjU2Nzg5OkNERUZHSElKU1RVVldYWVpjZGVmZ2hpanN0dXZ3eHl6goOEhYaHiImKkpOUlZaX"
+    "mJmaoqOkpaanqKmqsrO0tba3uLm6wsPExcbHyMnK0tPU1dbX2Nna4uPk5ebn6Onq8vP09fb3+Pn6/9oADAMBAAIRAxEAPwCtonge0+XlPyooorkx"
+    "OMr+0fvM1yTH4n6pH32f/9k=")
+
+
 def encode(message, text):
     return subprocess.run(["protoc", "--proto_path=" + str(ROOT / "proto"), "--encode=gaia.v1." + message,
                            "gaia/v1/avatar.proto"], input=text.encode(), capture_output=True, check=True).stdout
@@ -118,6 +156,20 @@ def seeds():
         "mapping.fc0.bias": ("F16", (2,), struct.pack("<2e", 0.5, -1)),
         "synthesis.b4.const": ("BF16", (1, 2), bytes([0x80, 0x3F, 0x00, 0xC0]))}, {"format": "gaia"})
     yield "safetensors", "empty", safetensors({})
+    yield "tfjs_weights", "quantized_and_float", tfjs_weights([
+        (["m.bin"], [("dense0/conv0/filters", (1, 1, 2, 2), "float32",
+                      {"dtype": "uint8", "scale": 0.0048, "min": -0.58}),
+                     ("fc/bias", (2,), "float32", None),
+                     ("Postprocessor/stack/1", (), "int32", {"dtype": "uint8", "scale": 1, "min": 5118})],
+         bytes([0, 7, 128, 255]) + struct.pack("<2f", 0.5, -1) + bytes([0]))])
+    yield "tfjs_weights", "two_groups_f16_u16_bool", tfjs_weights([
+        (["a.bin"], [("h", (2,), "float32", {"dtype": "float16"}), ("b", (2,), "bool", None)],
+         struct.pack("<2e", 1, -2.5) + bytes([0, 1])),
+        (["b.bin"], [("q", (1,), "int32", {"dtype": "uint16", "scale": 0.5, "min": -3})], struct.pack("<H", 9))])
+    yield "image_decode", "png_rgb_4x3", png(4, 3, 3, 8, [(i * 23) % 256 for i in range(36)])
+    yield "image_decode", "png_grey_alpha_3x2", png(3, 2, 2, 8, [0, 255, 60, 128, 200, 0, 90, 255, 10, 20, 30, 40])
+    yield "image_decode", "png_rgba16_2x2", png(2, 2, 4, 16, [i * 4000 for i in range(16)])
+    yield "image_decode", "jpeg_oriented_8x6", JPEG_ORIENTED
     for name, (kind, message, text) in REQUESTS.items():
         yield "request", name, bytes([kind]) + encode(message, text)
 

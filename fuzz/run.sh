@@ -3,7 +3,7 @@
 # corpus (fuzz/corpus/TARGET, read only; new inputs go to build/fuzz/work/TARGET). Fails on the
 # first crash, leak, sanitizer report or error without a message (the input is saved as
 # build/fuzz/artifacts/TARGET-crash-*). Prints executions and time per target.
-#   fuzz/run.sh [RUNS_PER_TARGET]   (default 300000: 10 targets, 3.0M executions)
+#   fuzz/run.sh [RUNS_PER_TARGET]   (default 300000: 12 targets, 3.6M executions)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-300000}
