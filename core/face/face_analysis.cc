@@ -19,7 +19,7 @@ namespace {
 constexpr double kNmsIouThreshold = 0.5;
 constexpr double kMaxBoxCoordinate = 1e7;  // pixels; far beyond a 4096² photo
 
-// Sets the calling thread's OpenMP thread count for one call and restores it after.
+// Sets the calling thread's OpenMP thread count for a scope and restores it after.
 class ScopedOmpThreads {
  public:
   explicit ScopedOmpThreads(int threads) : previous_(omp_get_max_threads()), set_(threads > 0) {
@@ -154,10 +154,15 @@ const Face* Largest(std::span<const Face> faces, const FaceBox& (*box_of)(const 
 
 }  // namespace
 
-absl::StatusOr<FaceModels> LoadFaceModels(const std::string& dir) {
+absl::StatusOr<FaceModels> LoadFaceModels(const std::string& dir, const FaceModelOptions& options) {
+  if (options.threads < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("face models: threads ", options.threads, " is negative"));
+  }
   RETURN_IF_ERROR(CheckModelsDir(dir));
+  const ScopedOmpThreads threads(options.threads);  // oneDNN fixes it per primitive, here
   FaceModels models;
   models.dir_ = dir;
+  models.threads_ = omp_get_max_threads();
   absl::StatusOr<TfjsWeights> detector = LoadTfjsWeights(dir, kFaceDetectorModel);
   RETURN_IF_ERROR(InFaceModels(detector.status()));
   absl::StatusOr<SsdMobilenetV1> ssd = SsdMobilenetV1::Load(*detector);
@@ -175,7 +180,6 @@ absl::StatusOr<std::vector<FaceDetection>> DetectFaces(const FaceModels& models,
                                                        const DetectOptions& options, const FaceRunOptions& run) {
   RETURN_IF_ERROR(CheckImage(image));
   RETURN_IF_ERROR(CheckOptions(options));
-  const ScopedOmpThreads threads(run.threads);
   FeatureMap x = ToBatchTensor(image, {0, 0, image.width, image.height}, SsdMobilenetV1::kInputSize, false);
   NormaliseSsdInput(x);
   const SsdOutputs out = models.detector().Run(x, run.path);
@@ -193,14 +197,12 @@ absl::StatusOr<Landmarks68> DetectLandmarks68(const FaceModels& models, const Rg
                                               const FaceRunOptions& run) {
   RETURN_IF_ERROR(CheckImage(image));
   ASSIGN_OR_RETURN(const PixelRect crop, FaceCrop(image, box));
-  const ScopedOmpThreads threads(run.threads);
   return RunLandmarks(models, image, crop, box, run.path);
 }
 
 absl::StatusOr<std::vector<FaceAnalysis>> AnalyzeFace(const FaceModels& models, const Rgb8Image& image,
                                                       const DetectOptions& options, const FaceRunOptions& run) {
   ASSIGN_OR_RETURN(const std::vector<FaceDetection> detections, DetectFaces(models, image, options, run));
-  const ScopedOmpThreads threads(run.threads);
   std::vector<FaceAnalysis> faces;
   for (const FaceDetection& detection : detections) {
     const absl::StatusOr<PixelRect> crop = FaceCrop(image, detection.box);

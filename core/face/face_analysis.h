@@ -17,8 +17,9 @@
 // Boxes and points are continuous image coordinates in pixels, x right and y down from the
 // image's top-left corner, as face-api reports them; points in iBUG-68 order (docs/face-models.md). Weights come from `dir` (kDefaultFaceModelsDir unless told otherwise);
 // both nets run on NetPath::kFast (oneDNN, weights prepared at load) or NetPath::kReference
-// (plain loops). FaceModels is immutable after load: the functions may be called from any number
-// of threads at once.
+// (plain loops). The fast path's thread count is fixed at load (FaceModelOptions::threads; oneDNN
+// sets it when it creates its primitives). FaceModels is immutable after load: the functions may
+// be called from any number of threads at once.
 //
 //   ASSIGN_OR_RETURN(FaceModels models, LoadFaceModels(kDefaultFaceModelsDir));
 //   ASSIGN_OR_RETURN(Rgb8Image photo, DecodeImage(bytes));
@@ -66,28 +67,33 @@ struct DetectOptions {
 
 struct FaceRunOptions {
   NetPath path = NetPath::kFast;
-  // OpenMP threads of the fast path for this call (omp_set_num_threads on the calling thread);
-  // 0 leaves the thread's setting (OMP_NUM_THREADS, else all cores).
+};
+
+struct FaceModelOptions {
+  // OpenMP threads each fast-path convolution runs on; 0: the loading thread's OpenMP count
+  // (OMP_NUM_THREADS, else all cores).
   int threads = 0;
 };
 
 class FaceModels {
  public:
   const std::string& dir() const { return dir_; }
+  int threads() const { return threads_; }  // of the fast path
   const SsdMobilenetV1& detector() const { return detector_; }
   const FaceLandmark68Net& landmark_net() const { return landmark_net_; }
 
  private:
-  friend absl::StatusOr<FaceModels> LoadFaceModels(const std::string& dir);
+  friend absl::StatusOr<FaceModels> LoadFaceModels(const std::string& dir, const FaceModelOptions& options);
   std::string dir_;
+  int threads_ = 1;
   SsdMobilenetV1 detector_;
   FaceLandmark68Net landmark_net_;
 };
 
 // Loads kFaceDetectorModel and kFaceLandmarkModel from `dir`. A missing or unreadable folder or
 // file is NOT_FOUND / INVALID_ARGUMENT naming the folder and what is missing; wrong contents
-// name the file and the tensor.
-absl::StatusOr<FaceModels> LoadFaceModels(const std::string& dir);
+// name the file and the tensor; threads < 0 is INVALID_ARGUMENT.
+absl::StatusOr<FaceModels> LoadFaceModels(const std::string& dir, const FaceModelOptions& options = {});
 
 // INVALID_ARGUMENT for an empty or inconsistent image or options out of range.
 absl::StatusOr<std::vector<FaceDetection>> DetectFaces(const FaceModels& models, const Rgb8Image& image,

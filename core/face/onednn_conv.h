@@ -6,8 +6,9 @@
 // time), the bias and the activation (ReLU, clip to [0, 6]) fused as post-ops, and TensorFlow's
 // 'same' padding given as asymmetric padding. A depthwise convolution is a grouped one with one
 // channel per group. Run is const and thread-safe (each call brings its own scratchpad and
-// stream). oneDNN threads with OpenMP: the calling thread's OpenMP thread count (OMP_NUM_THREADS,
-// omp_set_num_threads) decides how many cores one call uses. nn_reference.h is the plain path.
+// stream). oneDNN threads with OpenMP and fixes a primitive's thread count when it is created:
+// the creating thread's OpenMP count (OMP_NUM_THREADS, omp_set_num_threads), whatever the
+// count of the thread that runs it later. nn_reference.h is the plain path.
 //
 //   OneDnnConv conv({.in_height = 512, .in_width = 512, .in_channels = 3, .out_channels = 32,
 //                    .kernel = 3, .stride = 2}, filters_hwio, bias, Activation::kRelu6);

@@ -160,15 +160,20 @@ TEST(FaceAnalysis, FastPathMatchesReferencePathOnWholeNets) {
 
 TEST(FaceAnalysis, ThreadCountsAndConcurrentCallsGiveTheSameFaces) {
   const Rgb8Image astronaut = Astronaut();
-  const std::vector<FaceAnalysis> one = AnalyzeFace(Models(), astronaut, {}, {.threads = 1}).value();
-  const std::vector<FaceAnalysis> two = AnalyzeFace(Models(), astronaut, {}, {.threads = 2}).value();
+  const FaceModels one_thread = LoadFaceModels(kDefaultFaceModelsDir, {.threads = 1}).value();
+  const FaceModels two_threads = LoadFaceModels(kDefaultFaceModelsDir, {.threads = 2}).value();
+  EXPECT_EQ(one_thread.threads(), 1);
+  EXPECT_EQ(two_threads.threads(), 2);
+  EXPECT_EQ(LoadFaceModels(kDefaultFaceModelsDir, {.threads = -1}).status().code(), absl::StatusCode::kInvalidArgument);
+  const std::vector<FaceAnalysis> one = AnalyzeFace(one_thread, astronaut).value();
+  const std::vector<FaceAnalysis> two = AnalyzeFace(two_threads, astronaut).value();
   ASSERT_EQ(one.size(), 1u);
   ASSERT_EQ(two.size(), 1u);
   EXPECT_NEAR(one[0].detection.box.x, two[0].detection.box.x, 1e-3);
   for (int i = 0; i < 68; ++i) EXPECT_LT((one[0].landmarks[i] - two[0].landmarks[i]).norm(), 1e-3);
   std::vector<std::vector<FaceAnalysis>> results(3);
   std::vector<std::thread> threads;
-  for (auto& r : results) threads.emplace_back([&] { r = AnalyzeFace(Models(), astronaut, {}, {.threads = 1}).value(); });
+  for (auto& r : results) threads.emplace_back([&] { r = AnalyzeFace(one_thread, astronaut).value(); });
   for (auto& t : threads) t.join();
   for (const auto& r : results) {
     ASSERT_EQ(r.size(), 1u);
