@@ -89,7 +89,8 @@ absl::Status CheckOptions(const DetectOptions& options) {
 }
 
 // face-api's locateFaces: a relative box of the padded 512² input → image pixels. False when the
-// box lies wholly outside the image (face-api's Rect would throw on its negative size).
+// box lies wholly outside the image (face-api's Rect would throw on its negative size) or is not
+// finite (a side that rounds to 0 of 512, e.g. 2000×1: face-api divides by it).
 bool ToImageBox(const float* relative, const Rgb8Image& image, FaceBox& box) {
   const double scale = static_cast<double>(SsdMobilenetV1::kInputSize) / std::max(image.width, image.height);
   const double pad_x = SsdMobilenetV1::kInputSize / std::round(image.width * scale);
@@ -98,7 +99,7 @@ bool ToImageBox(const float* relative, const Rgb8Image& image, FaceBox& box) {
   const double left = std::max(0.0, static_cast<double>(relative[1])) * pad_x;
   const double bottom = std::min(1.0, static_cast<double>(relative[2])) * pad_y;
   const double right = std::min(1.0, static_cast<double>(relative[3])) * pad_x;
-  if (right < left || bottom < top) return false;
+  if (!(right >= left && bottom >= top) || !std::isfinite(right) || !std::isfinite(bottom)) return false;
   box = {left * image.width, top * image.height, (right - left) * image.width, (bottom - top) * image.height};
   return true;
 }

@@ -44,7 +44,6 @@ class ConvLayer {
                                         const std::string& bias_name, const ConvGeometry& geometry,
                                         Activation activation);
   FeatureMap Run(const FeatureMap& x, NetPath path) const;
-  const ConvGeometry& geometry() const { return geometry_; }
 
  private:
   ConvGeometry geometry_;
@@ -74,7 +73,6 @@ class SeparableConvLayer {
   static absl::StatusOr<SeparableConvLayer> Load(const TfjsWeights& weights, const std::string& prefix,
                                                  const ConvGeometry& geometry);
   FeatureMap Run(const FeatureMap& x, NetPath path) const;
-  const ConvGeometry& geometry() const { return geometry_; }
 
  private:
   ConvGeometry geometry_;

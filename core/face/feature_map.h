@@ -54,7 +54,6 @@ struct FeatureMap {
   // The channels of pixel (y, x).
   float* pixel(int y, int x) { return values.data() + (static_cast<size_t>(y) * width + x) * channels; }
   const float* pixel(int y, int x) const { return values.data() + (static_cast<size_t>(y) * width + x) * channels; }
-  bool SameShape(const FeatureMap& o) const { return height == o.height && width == o.width && channels == o.channels; }
 
  private:
   static size_t Size(int h, int w, int c) { return static_cast<size_t>(h) * w * c; }

@@ -49,7 +49,6 @@ struct TfjsTensor {
 
 class TfjsWeights {
  public:
-  const std::string& source() const { return source_; }
   const std::map<std::string, TfjsTensor>& tensors() const { return tensors_; }
 
   // A float32 tensor of exactly `shape`: NOT_FOUND when absent, INVALID_ARGUMENT for another

@@ -94,6 +94,11 @@ TEST(FaceAnalysis, NoFaceInAFlatImageAndTheLargestFaceHelper) {
   ASSERT_TRUE(none.ok()) << none.status();
   EXPECT_TRUE(none->empty());
   EXPECT_EQ(LargestFace(std::span<const FaceAnalysis>(*none)), nullptr);
+  // A side that rounds to 0 of 512 (face-api would divide by it): no face, and no NaN box.
+  absl::StatusOr<std::vector<FaceDetection>> thin =
+      DetectFaces(Models(), Rgb8Image{2000, 1, std::vector<uint8_t>(2000 * 3, 200)}, {.min_confidence = 0.01});
+  ASSERT_TRUE(thin.ok()) << thin.status();
+  for (const FaceDetection& f : *thin) EXPECT_TRUE(std::isfinite(f.box.height)) << f.box.height;
   const std::vector<FaceDetection> faces = {{0.9, {0, 0, 10, 10}}, {0.6, {5, 5, 20, 8}}, {0.7, {1, 1, 8, 20}}};
   EXPECT_EQ(LargestFace(faces), &faces[1]);  // 160 px² beats 100 and 160 (the first of equals)
 }

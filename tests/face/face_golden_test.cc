@@ -7,6 +7,8 @@
 // the same order; the nets' inputs (padded, resized crops) must equal tfjs' to the bit. A
 // negative control shows the tolerances catch real bugs of a pixel and under. Needs node and
 // the npm packages of eval/package-lock.json; without them the test fails.
+#include <unistd.h>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -121,7 +123,8 @@ Agreement Compare(const std::vector<FaceAnalysis>& got, const ReferenceImage& wa
 class FaceGolden : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::path(GAIA_TEST_TMPDIR) / "FaceGolden");
+    // ctest runs each test in its own process, possibly at once: one folder per process.
+    dir_ = new fs::path(fs::path(GAIA_TEST_TMPDIR) / absl::StrCat("FaceGolden.", getpid()));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_ / "dump");
     const CommandResult install = RunCommand("bash", absl::StrCat(GAIA_SOURCE_DIR, "/eval/install.sh"));
@@ -153,6 +156,8 @@ class FaceGolden : public ::testing::Test {
     }
     models_ = new FaceModels(LoadFaceModels(kDefaultFaceModelsDir).value());
   }
+
+  static void TearDownTestSuite() { fs::remove_all(*dir_); }
 
   void SetUp() override { ASSERT_NE(models_, nullptr) << "the suite's set-up failed"; }
 
