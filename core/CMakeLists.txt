@@ -17,3 +17,6 @@ target_link_libraries(gaia_core PRIVATE gomp)
 # core/face matches tfjs' float32 arithmetic op by op: no multiply-add contraction there.
 file(GLOB GAIA_FACE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/face/*.cc)
 set_source_files_properties(${GAIA_FACE_SOURCES} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# core/photo fits the head to a photo's landmarks by robust least squares (libceres-dev).
+find_package(Ceres REQUIRED)
+target_link_libraries(gaia_core PRIVATE Ceres::ceres)
