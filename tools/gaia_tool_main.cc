@@ -10,6 +10,7 @@
 //   gaia-tool export-ply --head-model procedural|FILE.npz --seed S [--params PARAMS.json] --out x.ply
 //   gaia-tool avatar-sheet --kind grid|turn [--seed S] [--resolution R] --out sheet.png
 //   gaia-tool render-set SET.json [--resolution R] --out DIR
+//   gaia-tool fit-photo PHOTO --out fit.json [--preview fit.png] [--face-models DIR]
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -18,6 +19,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "core/face/face_analysis.h"
 #include "core/head/head_model_npz.h"
 #include "core/head/head_model_source.h"
 #include "core/head/lbs.h"
@@ -26,6 +28,7 @@
 #include "core/util/status_macros.h"
 #include "tools/avatar_command.h"
 #include "tools/dashed_flags.h"
+#include "tools/fit_photo_command.h"
 #include "tools/head_preview.h"
 #include "tools/render_ply_command.h"
 #include "tools/render_set_command.h"
@@ -51,6 +54,8 @@ ABSL_FLAG(double, radius, 1.0, "orbit distance as a multiple of the default fram
 ABSL_FLAG(int, resolution, 512, "image size of the orbit camera, 16..4096 (render, avatar-sheet)");
 ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (render, export-ply, avatar-sheet)");
 ABSL_FLAG(bool, nearest_blendweight, false, "skin with the nearest vertex's weights (Table 2 ablation)");
+ABSL_FLAG(std::string, preview, "", "fit-photo: preview PNG (landmarks and the fitted mesh over the photo)");
+ABSL_FLAG(std::string, face_models, gaia::kDefaultFaceModelsDir, "fit-photo: face-api weights folder");
 ABSL_FLAG(std::string, kind, "grid", "avatar-sheet: grid (6 identities x 4 expressions) or turn");
 
 namespace gaia {
@@ -133,13 +138,23 @@ absl::Status RunRenderSetCommand(const std::vector<char*>& args) {
   return RunRenderSet(args[2], AvatarOptionsFromFlags());
 }
 
+absl::Status RunFitPhotoCommand(const std::vector<char*>& args) {
+  if (args.size() != 3) return absl::InvalidArgumentError("fit-photo: expected exactly one PHOTO argument");
+  return RunFitPhoto({.photo_path = args[2],
+                      .out_path = absl::GetFlag(FLAGS_out),
+                      .preview_path = absl::GetFlag(FLAGS_preview),
+                      .face_models = absl::GetFlag(FLAGS_face_models),
+                      .head_model = absl::GetFlag(FLAGS_head_model)});
+}
+
 absl::Status Run(const std::vector<char*>& args) {
   if (args.size() >= 2 && std::string(args[1]) == "render-ply") return RunRenderPlyCommand(args);
   if (args.size() >= 2 && std::string(args[1]) == "render-set") return RunRenderSetCommand(args);
+  if (args.size() >= 2 && std::string(args[1]) == "fit-photo") return RunFitPhotoCommand(args);
   if (args.size() != 2) {
     return absl::InvalidArgumentError(
         "expected one command: mesh, contact-sheet, export-head, render-ply, render, export-ply, "
-        "avatar-sheet, render-set or random-weights");
+        "avatar-sheet, render-set, fit-photo or random-weights");
   }
   const std::string command = args[1];
   if (command == "mesh") return RunMesh();
@@ -151,7 +166,7 @@ absl::Status Run(const std::vector<char*>& args) {
   if (command == "random-weights") return RunRandomWeights(AvatarOptionsFromFlags(), absl::GetFlag(FLAGS_expression));
   return absl::InvalidArgumentError("unknown command '" + command +
                                     "' (expected mesh, contact-sheet, export-head, render-ply, "
-                                    "render, export-ply, avatar-sheet, render-set or random-weights)");
+                                    "render, export-ply, avatar-sheet, render-set, fit-photo or random-weights)");
 }
 
 }  // namespace
@@ -172,6 +187,7 @@ int main(int argc, char** argv) {
       "gaia-tool avatar-sheet --kind grid|turn [--seed S] [--resolution R] --out sheet.png\n"
       "gaia-tool render-set SET.json [--resolution R] [--uv-resolution T] [--background r,g,b] --out DIR\n"
       "  (render, export-ply, avatar-sheet, render-set: [--generator neural --weights W.safetensors])\n"
+      "gaia-tool fit-photo PHOTO --out fit.json [--preview fit.png] [--face-models DIR] [--head-model M]\n"
       "gaia-tool random-weights [--uv-resolution T] [--expression none|full|fork] [--seed S] --out W.safetensors");
   std::vector<std::string> normalized = gaia::DashesToUnderscores(argc, argv);
   std::vector<char*> pointers;

@@ -132,6 +132,13 @@ void InitializePose(const LandmarkModel& model, const Frame& frame, const Landma
   x.translation = {t.x(), t.y(), t.z()};
 }
 
+double LandmarkWeight(const LandmarkFitOptions& o, int i) {
+  if (i < kFirstInnerLandmark) return o.jaw_line_weight;
+  if (i < 27) return o.brow_weight;
+  if (i < 31) return o.nose_bridge_weight;
+  return 1.0;
+}
+
 struct Stage {
   bool rigid;  // only R and t, on the inner points
 };
@@ -143,7 +150,7 @@ int Solve(const LandmarkModel& model, const Frame& frame, const Landmarks68& poi
   std::vector<double*> all(blocks.begin(), blocks.end());
   for (int i = stage.rigid ? kFirstInnerLandmark : 0; i < kNumLandmarks; ++i) {
     if (!model.defined(i)) continue;
-    const double w = i < kFirstInnerLandmark ? o.jaw_line_weight : 1.0;
+    const double w = LandmarkWeight(o, i);
     if (w == 0) continue;
     problem.AddResidualBlock(NewLandmarkCost({&model, &frame, i, points[i], w / scale}, x),
                              new ceres::HuberLoss(o.huber_scale * w), all);

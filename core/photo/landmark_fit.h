@@ -43,12 +43,14 @@ struct LandmarkFitOptions {
   double normalized_focal = 4.2647;  // f₀ / W (OrbitParams' default)
   bool fit_focal = true;
   double jaw_line_weight = 0.3;
+  double brow_weight = 1.0;         // points 17–26
+  double nose_bridge_weight = 1.0;  // points 27–30
   double huber_scale = 0.03;
   double shape_prior = 0.02;
   double expr_prior = 0.02;
   double jaw_prior = 0.05;
   double eyelid_prior = 0.02;
-  double focal_prior = 0.05;
+  double focal_prior = 0.5;
   double eyelid_min = -0.3;
   double jaw_min = -0.05, jaw_max = 0.6;
   int max_iterations = 100;
