@@ -3,14 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <vector>
 #include <span>
 
 #include "core/head/head_model_source.h"
 #include "core/head/lbs.h"
 #include "core/io/file_bytes.h"
 #include "core/photo/photo_fit.h"
+#include "core/photo/photo_identity.h"
 #include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"
+#include "tools/avatar_scene.h"
 #include "tools/image_io.h"
 
 namespace gaia {
@@ -145,6 +149,53 @@ RgbImage Preview(const HeadModel& head, const PhotoFit& f) {
   return image;
 }
 
+struct AvatarView {
+  const char* name;
+  FlameParams params;
+  double yaw;
+};
+
+std::vector<AvatarView> AvatarViews() {
+  constexpr double kTurn = 20 * M_PI / 180;
+  FlameParams smile, jaw, brows, frown;
+  smile.expr = {0, 1.2f};
+  jaw.jaw_pose = {0.3f, 0, 0};
+  brows.expr = {0, 0, 0, 1.5f};
+  frown.expr = {0, 0, 1.2f, 0, 1.0f};
+  return {{"neutral", {}, 0},      {"smile", smile, 0}, {"jaw_open", jaw, 0}, {"brow_raise", brows, 0},
+          {"frown", frown, 0},     {"turn_left", {}, -kTurn}, {"turn_right", {}, kTurn}};
+}
+
+// The photo's identity rendered in AvatarViews(), each file and the sheet.
+absl::Status WriteAvatarRenders(const FitPhotoOptions& o, PhotoFit fit) {
+  std::error_code ec;
+  std::filesystem::create_directories(o.avatar_dir, ec);
+  if (ec) return absl::NotFoundError("--avatar: cannot create '" + o.avatar_dir + "': " + ec.message());
+  ASSIGN_OR_RETURN(auto scene, AvatarScene::Create(o.head_model, 256));
+  IdentitySpec spec;
+  spec.seed = o.seed;
+  ASSIGN_OR_RETURN(const PhotoIdentity photo,
+                   CreatePhotoIdentityFromFit(scene->rig(), scene->generator(), std::move(fit), spec, nullptr));
+  auto avatar = scene->NewAvatar(photo.identity);
+  constexpr int kSide = 512;
+  const std::vector<AvatarView> views = AvatarViews();
+  const Vec3f background(1, 1, 1);
+  RgbImage sheet = MakeRgbImage(kSide * static_cast<int>(views.size()), kSide, background);
+  for (size_t v = 0; v < views.size(); ++v) {
+    const Camera camera = OrbitCamera(scene->DefaultOrbit(views[v].yaw, 0.0), kSide, kSide);
+    const RgbImage image = scene->Render(avatar->Animate(views[v].params), camera, background);
+    RETURN_IF_ERROR(WritePngDisplay(o.avatar_dir + "/" + views[v].name + ".png", image));
+    for (int y = 0; y < kSide; ++y) {
+      for (int x = 0; x < kSide; ++x) SetPixel(sheet, static_cast<int>(v) * kSide + x, y, PixelAt(image, x, y));
+    }
+  }
+  std::printf("fit-photo: avatar: %d photo texels (%d seen, %d mirrored), skin gain %.2f %.2f %.2f -> %s\n",
+              photo.texture.region_texels, photo.texture.seen_texels, photo.texture.mirrored_texels,
+              photo.texture.skin_gain.x(), photo.texture.skin_gain.y(), photo.texture.skin_gain.z(),
+              o.avatar_dir.c_str());
+  return WritePngDisplay(o.avatar_dir + "/sheet.png", sheet);
+}
+
 absl::Status WriteText(const std::string& path, const std::string& text) {
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (file == nullptr) return absl::NotFoundError("--out: cannot open '" + path + "'");
@@ -161,7 +212,7 @@ absl::Status RunFitPhoto(const FitPhotoOptions& o) {
   absl::StatusOr<FaceModels> models = LoadFaceModels(o.face_models, {.threads = 1});
   if (!models.ok()) return absl::Status(models.status().code(), "--face-models: " + std::string(models.status().message()));
   ASSIGN_OR_RETURN(auto head, LoadHeadModel(o.head_model));
-  ASSIGN_OR_RETURN(const PhotoFit fit,
+  ASSIGN_OR_RETURN(PhotoFit fit,
                    FitPhoto(*models, *head, {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, "photo"));
   RETURN_IF_ERROR(WriteText(o.out_path, FitJson(o.photo_path, fit).dump(1) + "\n"));
   if (!o.preview_path.empty()) RETURN_IF_ERROR(WritePngDisplay(o.preview_path, Preview(*head, fit)));
@@ -169,6 +220,7 @@ absl::Status RunFitPhoto(const FitPhotoOptions& o) {
               fit.face.detection.box.width, fit.face.detection.box.height, fit.face.detection.score,
               fit.fit.view.yaw * kDeg, fit.fit.view.pitch * kDeg, fit.fit.view.roll * kDeg, fit.fit.rms_inner_px,
               o.out_path.c_str());
+  if (!o.avatar_dir.empty()) return WriteAvatarRenders(o, std::move(fit));
   return absl::OkStatus();
 }
 

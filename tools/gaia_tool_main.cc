@@ -10,7 +10,7 @@
 //   gaia-tool export-ply --head-model procedural|FILE.npz --seed S [--params PARAMS.json] --out x.ply
 //   gaia-tool avatar-sheet --kind grid|turn [--seed S] [--resolution R] --out sheet.png
 //   gaia-tool render-set SET.json [--resolution R] --out DIR
-//   gaia-tool fit-photo PHOTO --out fit.json [--preview fit.png] [--face-models DIR]
+//   gaia-tool fit-photo PHOTO --out fit.json [--preview fit.png] [--avatar DIR] [--face-models DIR]
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -55,6 +55,7 @@ ABSL_FLAG(int, resolution, 512, "image size of the orbit camera, 16..4096 (rende
 ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (render, export-ply, avatar-sheet)");
 ABSL_FLAG(bool, nearest_blendweight, false, "skin with the nearest vertex's weights (Table 2 ablation)");
 ABSL_FLAG(std::string, preview, "", "fit-photo: preview PNG (landmarks and the fitted mesh over the photo)");
+ABSL_FLAG(std::string, avatar, "", "fit-photo: folder for renders of the photo's avatar (4 expressions, a turn)");
 ABSL_FLAG(std::string, face_models, gaia::kDefaultFaceModelsDir, "fit-photo: face-api weights folder");
 ABSL_FLAG(std::string, kind, "grid", "avatar-sheet: grid (6 identities x 4 expressions) or turn");
 
@@ -144,7 +145,9 @@ absl::Status RunFitPhotoCommand(const std::vector<char*>& args) {
                       .out_path = absl::GetFlag(FLAGS_out),
                       .preview_path = absl::GetFlag(FLAGS_preview),
                       .face_models = absl::GetFlag(FLAGS_face_models),
-                      .head_model = absl::GetFlag(FLAGS_head_model)});
+                      .head_model = absl::GetFlag(FLAGS_head_model),
+                      .avatar_dir = absl::GetFlag(FLAGS_avatar),
+                      .seed = absl::GetFlag(FLAGS_seed)});
 }
 
 absl::Status Run(const std::vector<char*>& args) {
@@ -187,7 +190,8 @@ int main(int argc, char** argv) {
       "gaia-tool avatar-sheet --kind grid|turn [--seed S] [--resolution R] --out sheet.png\n"
       "gaia-tool render-set SET.json [--resolution R] [--uv-resolution T] [--background r,g,b] --out DIR\n"
       "  (render, export-ply, avatar-sheet, render-set: [--generator neural --weights W.safetensors])\n"
-      "gaia-tool fit-photo PHOTO --out fit.json [--preview fit.png] [--face-models DIR] [--head-model M]\n"
+      "gaia-tool fit-photo PHOTO --out fit.json [--preview fit.png] [--avatar DIR [--seed S]] [--face-models DIR] "
+      "[--head-model M]\n"
       "gaia-tool random-weights [--uv-resolution T] [--expression none|full|fork] [--seed S] --out W.safetensors");
   std::vector<std::string> normalized = gaia::DashesToUnderscores(argc, argv);
   std::vector<char*> pointers;
