@@ -90,7 +90,8 @@ absl::Status ValidateOptions(const HeadModel& head, const LandmarkFitOptions& o)
   }
   for (auto [name, value] : {std::pair{"jaw_line_weight", o.jaw_line_weight}, {"shape_prior", o.shape_prior},
                              {"expr_prior", o.expr_prior}, {"jaw_prior", o.jaw_prior},
-                             {"eyelid_prior", o.eyelid_prior}, {"focal_prior", o.focal_prior}}) {
+                             {"eyelid_prior", o.eyelid_prior}, {"focal_prior", o.focal_prior},
+                             {"temporal_weight", o.temporal_weight}}) {
     if (!(value >= 0) || !std::isfinite(value)) {
       return absl::InvalidArgumentError(absl::StrFormat("fit: %s %g, must be finite and ≥ 0", name, value));
     }
@@ -140,7 +141,8 @@ double LandmarkWeight(const LandmarkFitOptions& o, int i) {
 }
 
 struct Stage {
-  bool rigid;  // only R and t, on the inner points
+  bool rigid;                         // only R and t, on the inner points
+  const Unknowns* previous = nullptr;  // tracking: β and f held, ψ/jaw/eyelids pulled toward these
 };
 
 int Solve(const LandmarkModel& model, const Frame& frame, const Landmarks68& points, double scale,
@@ -173,6 +175,19 @@ int Solve(const LandmarkModel& model, const Frame& frame, const Landmarks68& poi
     if (o.n_shape == 0) problem.SetParameterBlockConstant(blocks[kShape]);
     if (o.n_expr == 0) problem.SetParameterBlockConstant(blocks[kExpr]);
   }
+  if (stage.previous != nullptr) {
+    Unknowns prev = *stage.previous;  // NormalPrior copies its centre
+    problem.SetParameterBlockConstant(blocks[kShape]);
+    problem.SetParameterBlockConstant(blocks[kLogFocal]);
+    auto temporal = [&](Block b, int size) {
+      const Eigen::Map<const Eigen::VectorXd> centre(prev.blocks()[b], size);
+      problem.AddResidualBlock(new ceres::NormalPrior(o.temporal_weight * Eigen::MatrixXd::Identity(size, size), centre),
+                               nullptr, blocks[b]);
+    };
+    temporal(kExpr, static_cast<int>(x.expr.size()));
+    temporal(kJaw, 3);
+    temporal(kEyelids, 2);
+  }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
   solver.max_num_iterations = o.max_iterations;
@@ -183,10 +198,8 @@ int Solve(const LandmarkModel& model, const Frame& frame, const Landmarks68& poi
   return static_cast<int>(summary.iterations.size());
 }
 
-}  // namespace
-
-absl::StatusOr<LandmarkFit> FitLandmarks(const HeadModel& head, const Landmarks68& points, int width, int height,
-                                         const LandmarkFitOptions& o) {
+absl::Status ValidateInput(const HeadModel& head, const Landmarks68& points, int width, int height,
+                           const LandmarkFitOptions& o) {
   RETURN_IF_ERROR(ValidateOptions(head, o));
   if (width <= 0 || height <= 0) {
     return absl::InvalidArgumentError(absl::StrFormat("fit: image %d×%d, both sides must be > 0", width, height));
@@ -199,20 +212,38 @@ absl::StatusOr<LandmarkFit> FitLandmarks(const HeadModel& head, const Landmarks6
   for (int i = 0; i < kNumLandmarks; ++i) {
     if (!points[i].allFinite()) return absl::InvalidArgumentError(absl::StrFormat("fit: landmark %d is not finite", i));
   }
-  const double scale = Spread(points, kFirstInnerLandmark).second;
-  if (!(scale > 1e-3)) return absl::InvalidArgumentError("fit: the landmarks coincide (no face size)");
+  if (!(Spread(points, kFirstInnerLandmark).second > 1e-3)) {
+    return absl::InvalidArgumentError("fit: the landmarks coincide (no face size)");
+  }
+  return absl::OkStatus();
+}
 
-  const LandmarkModel model(head, o.n_shape, o.n_expr);
-  const Frame frame{OrbitCamera({}, 1, 1).rotation(), o.normalized_focal * width, 0.5 * width, 0.5 * height};
+Frame FrameOf(const LandmarkFitOptions& o, int width, int height) {
+  return {OrbitCamera({}, 1, 1).rotation(), o.normalized_focal * width, 0.5 * width, 0.5 * height};
+}
+
+// The unknowns of a finished fit (to start the next frame of a track from).
+Unknowns UnknownsOf(const LandmarkFit& fit, const Frame& frame, const LandmarkFitOptions& o) {
   Unknowns x;
+  const Eigen::AngleAxisd r(frame.frontal.transpose() * fit.camera.rotation());
+  const Vec3d aa = r.angle() * r.axis();
+  x.rotation = {aa.x(), aa.y(), aa.z()};
+  const Vec3d t = fit.camera.translation();
+  x.translation = {t.x(), t.y(), t.z()};
+  x.log_focal = std::log(fit.camera.fx / frame.f0);
   x.shape.assign(std::max(o.n_shape, 1), 0.0);
   x.expr.assign(std::max(o.n_expr, 1), 0.0);
-  InitializePose(model, frame, points, x);
-  LandmarkFit fit;
-  fit.face_size_px = scale;
-  fit.iterations = Solve(model, frame, points, scale, o, {.rigid = true}, x);
-  fit.iterations += Solve(model, frame, points, scale, o, {.rigid = false}, x);
+  for (int l = 0; l < o.n_shape && l < static_cast<int>(fit.params.shape.size()); ++l) x.shape[l] = fit.params.shape[l];
+  for (int l = 0; l < o.n_expr && l < static_cast<int>(fit.params.expr.size()); ++l) x.expr[l] = fit.params.expr[l];
+  for (int k = 0; k < 3; ++k) x.jaw[k] = fit.params.jaw_pose[k];
+  for (int k = 0; k < 2; ++k) x.eyelids[k] = fit.params.eyelids[k];
+  return x;
+}
 
+LandmarkFit ResultOf(const LandmarkModel& model, const Frame& frame, const Landmarks68& points, int width,
+                     int height, const LandmarkFitOptions& o, Unknowns& x) {
+  LandmarkFit fit;
+  fit.face_size_px = Spread(points, kFirstInnerLandmark).second;
   fit.params.shape.assign(x.shape.begin(), x.shape.begin() + o.n_shape);
   fit.params.expr.assign(x.expr.begin(), x.expr.begin() + o.n_expr);
   for (int k = 0; k < 3; ++k) fit.params.jaw_pose[k] = static_cast<float>(x.jaw[k]);
@@ -247,6 +278,40 @@ absl::StatusOr<LandmarkFit> FitLandmarks(const HeadModel& head, const Landmarks6
   }
   fit.rms_inner_px = std::sqrt(sum_inner / kNumInnerLandmarks);
   fit.rms_jaw_px = n_jaw > 0 ? std::sqrt(sum_jaw / n_jaw) : 0.0;
+  return fit;
+}
+
+}  // namespace
+
+absl::StatusOr<LandmarkFit> FitLandmarks(const HeadModel& head, const Landmarks68& points, int width, int height,
+                                         const LandmarkFitOptions& o) {
+  RETURN_IF_ERROR(ValidateInput(head, points, width, height, o));
+  const LandmarkModel model(head, o.n_shape, o.n_expr);
+  const Frame frame = FrameOf(o, width, height);
+  Unknowns x;
+  x.shape.assign(std::max(o.n_shape, 1), 0.0);
+  x.expr.assign(std::max(o.n_expr, 1), 0.0);
+  InitializePose(model, frame, points, x);
+  const double scale = Spread(points, kFirstInnerLandmark).second;
+  int iterations = Solve(model, frame, points, scale, o, {.rigid = true}, x);
+  iterations += Solve(model, frame, points, scale, o, {.rigid = false}, x);
+  LandmarkFit fit = ResultOf(model, frame, points, width, height, o, x);
+  fit.iterations = iterations;
+  return fit;
+}
+
+absl::StatusOr<LandmarkFit> FitLandmarksNext(const HeadModel& head, const Landmarks68& points,
+                                             const LandmarkFit& previous, const LandmarkFitOptions& o) {
+  const int width = previous.camera.width, height = previous.camera.height;
+  RETURN_IF_ERROR(ValidateInput(head, points, width, height, o));
+  const LandmarkModel model(head, o.n_shape, o.n_expr);
+  const Frame frame = FrameOf(o, width, height);
+  const Unknowns prev = UnknownsOf(previous, frame, o);
+  Unknowns x = prev;
+  const double scale = Spread(points, kFirstInnerLandmark).second;
+  const int iterations = Solve(model, frame, points, scale, o, {.rigid = false, .previous = &prev}, x);
+  LandmarkFit fit = ResultOf(model, frame, points, width, height, o, x);
+  fit.iterations = iterations;
   return fit;
 }
 

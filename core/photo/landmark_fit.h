@@ -54,6 +54,7 @@ struct LandmarkFitOptions {
   double eyelid_min = -0.3;
   double jaw_min = -0.05, jaw_max = 0.6;
   int max_iterations = 100;
+  double temporal_weight = 0.1;  // FitLandmarksNext: pull of ψ, jaw, eyelids toward the previous frame
 };
 
 struct LandmarkFit {
@@ -71,5 +72,11 @@ struct LandmarkFit {
 // non-positive image size or options out of range (named).
 absl::StatusOr<LandmarkFit> FitLandmarks(const HeadModel& head, const Landmarks68& points, int width, int height,
                                          const LandmarkFitOptions& options = {});
+
+// Tracking (the same solver on a sequence): the next frame of the same person and camera, started
+// at `previous` (a fit of the frame before, same options), β and focal held at previous's, and
+// temporal smoothing priors temporal_weight·(x − x_previous) on ψ, jaw and eyelids; one stage.
+absl::StatusOr<LandmarkFit> FitLandmarksNext(const HeadModel& head, const Landmarks68& points,
+                                             const LandmarkFit& previous, const LandmarkFitOptions& options = {});
 
 }  // namespace gaia
