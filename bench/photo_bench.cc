@@ -13,7 +13,7 @@
 #include <string>
 
 #include "benchmark/benchmark.h"
-#include "core/avatar/avatar_rig.h"
+#include "core/uv/avatar_rig.h"
 #include "core/generator/procedural_generator.h"
 #include "core/head/procedural_head.h"
 #include "core/io/file_bytes.h"

@@ -8,6 +8,7 @@
 #include <span>
 
 #include "core/head/head_model_source.h"
+#include "core/io/camera_json.h"
 #include "core/head/lbs.h"
 #include "core/io/file_bytes.h"
 #include "core/photo/photo_fit.h"

@@ -28,9 +28,9 @@
 #pragma once
 
 #include "absl/status/statusor.h"
-#include "core/avatar/activation.h"
-#include "core/avatar/attribute_maps.h"
-#include "core/avatar/avatar_rig.h"
+#include "core/attributes/activation.h"
+#include "core/attributes/attribute_maps.h"
+#include "core/uv/avatar_rig.h"
 #include "core/io/image_decode.h"
 #include "core/photo/landmark_fit.h"
 

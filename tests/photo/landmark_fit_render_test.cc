@@ -22,6 +22,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/face/face_analysis.h"
+#include "core/io/camera_json.h"
 #include "core/head/procedural_head.h"
 #include "core/io/file_bytes.h"
 #include "core/photo/photo_fit.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
-#include "core/avatar/avatar_rig.h"
+#include "core/uv/avatar_rig.h"
 #include "core/encode/image_encoder.h"
 #include "core/generator/procedural_generator.h"
 #include "core/head/procedural_head.h"

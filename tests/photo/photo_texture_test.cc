@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/avatar/avatar_rig.h"
+#include "core/uv/avatar_rig.h"
 #include "core/generator/procedural_generator.h"
 #include "core/head/lbs.h"
 #include "core/head/procedural_head.h"
