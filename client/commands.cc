@@ -7,7 +7,7 @@ namespace gaia::client {
 std::string UsageText() {
   return R"(gaia-client: command-line client of the GAIA avatar service (docs/client.md)
 
-  gaia-client [--server HOST:PORT] create-identity [--seed S] [--shape v1,v2,...]
+  gaia-client [--server HOST:PORT] create-identity [--seed S] [--shape v1,v2,... | --photo FILE]
   gaia-client [--server HOST:PORT] list
   gaia-client [--server HOST:PORT] info
   gaia-client [--server HOST:PORT] render [--identity ID | --seed S] [--params PARAMS.json]

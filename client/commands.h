@@ -27,7 +27,8 @@ std::string UsageText();
 // Dispatches on line.command(): create-identity, list, info, render, replay, make-demo-track.
 absl::StatusOr<CommandAction> PrepareCommand(const CommandLine& line);
 
-// create-identity [--seed S] [--shape v1,v2,...]: prints the identity id.
+// create-identity [--seed S] [--shape v1,v2,... | --photo FILE]: prints the identity id (--photo:
+// a JPEG/PNG of the user, docs/photo.md).
 absl::StatusOr<CommandAction> PrepareCreateIdentity(const CommandLine& line);
 // list: every identity, one line each: "<id> seed=<S> gaussians=<N> cached=<yes|no>".
 absl::StatusOr<CommandAction> PrepareList(const CommandLine& line);

@@ -7,6 +7,7 @@
 #include "client/avatar_client.h"
 #include "client/commands.h"
 #include "client/output_format.h"
+#include "core/io/file_bytes.h"
 #include "core/util/status_macros.h"
 
 namespace gaia::client {
@@ -40,7 +41,7 @@ std::string ModelInfoText(const gaia::v1::ModelInfo& info) {
 }  // namespace
 
 absl::StatusOr<CommandAction> PrepareCreateIdentity(const CommandLine& line) {
-  RETURN_IF_ERROR(line.AllowOnly({"server", "seed", "shape"}));
+  RETURN_IF_ERROR(line.AllowOnly({"server", "seed", "shape", "photo"}));
   RETURN_IF_ERROR(line.ExpectPositionals(0, "no arguments"));
   const std::string server = line.String("server", kDefaultServer);
   gaia::v1::IdentitySpec spec;
@@ -48,6 +49,10 @@ absl::StatusOr<CommandAction> PrepareCreateIdentity(const CommandLine& line) {
   ASSIGN_OR_RETURN(const std::vector<float> shape, line.FloatList("shape"));
   spec.set_seed(seed);
   spec.mutable_shape()->Assign(shape.begin(), shape.end());
+  if (const std::string photo = line.String("photo", ""); !photo.empty()) {
+    if (!shape.empty()) return absl::InvalidArgumentError("create-identity: --photo and --shape exclude each other (the photo gives the shape)");
+    ASSIGN_OR_RETURN(*spec.mutable_photo(), ReadFileBytes(photo, "--photo"));
+  }
   return [server, spec]() -> absl::Status {
     AvatarClient client(server);
     ASSIGN_OR_RETURN(const gaia::v1::Identity identity, client.CreateIdentity(spec));

@@ -128,6 +128,7 @@ REQUESTS = {
     "create": (1, "CreateIdentityRequest", 'spec { generator: "procedural" seed: 3 shape: [0.5, 0, -1] '
                                            'truncation: 0.7 }'),
     "create_z": (1, "CreateIdentityRequest", "spec { z: [" + ", ".join(["0.1"] * 512) + "] }"),
+    "create_photo": (1, "CreateIdentityRequest", 'spec { seed: 3 photo: "\\211PNG\\r\\n\\032\\n\\000\\000\\000\\rIHDR" }'),
     "render": (2, "RenderRequest", 'identity_id: "ab" output { format: GAUSSIANS_F16 width: 64 height: 32 } '
                                    "frame { expr: [1] camera { orbit { yaw: 1 } } }"),
 }

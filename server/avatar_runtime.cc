@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/io/file_bytes.h"
+#include "core/photo/photo_identity.h"
 #include "core/util/status_macros.h"
 #include "server/identity_id.h"
 
@@ -39,15 +40,41 @@ absl::StatusOr<std::unique_ptr<AvatarRuntime>> AvatarRuntime::Create(const Serve
   rt->cache_ = std::make_unique<IdentityCache>(options.cache_mb << 20);
   rt->metrics_ = std::make_unique<ServerMetrics>(*rt->cache_);
   rt->executor_ = std::make_unique<Executor>(options.threads);
+  absl::StatusOr<FaceModels> face = LoadFaceModels(options.face_models, {.threads = 1});
+  if (face.ok()) {
+    rt->face_models_ = std::make_unique<FaceModels>(*std::move(face));
+  } else {
+    rt->face_models_status_ = absl::FailedPreconditionError("--face-models: " + std::string(face.status().message()));
+    if (options.face_models_set) return rt->face_models_status_;
+    std::fprintf(stderr, "gaia-server: %s; identities from photos are refused\n",
+                 std::string(rt->face_models_status_.message()).c_str());
+  }
   return rt;
 }
 
 absl::StatusOr<std::shared_ptr<const Identity>> AvatarRuntime::IdentityFor(const std::string& id) {
   const std::optional<ServerIdentitySpec> spec = registry_->Find(id);
   if (!spec) return absl::NotFoundError("identity_id: no identity '" + id + "' (CreateIdentity first)");
-  return cache_->Get(id, [&]() {
+  return Generate(id, *spec);
+}
+
+absl::StatusOr<std::shared_ptr<const Identity>> AvatarRuntime::Generate(const std::string& id,
+                                                                        const ServerIdentitySpec& spec) {
+  return cache_->Get(id, [&]() -> absl::StatusOr<std::shared_ptr<const Identity>> {
     const auto start = std::chrono::steady_clock::now();
-    auto identity = model_->NewIdentity(spec->spec, executor_->pool());
+    absl::StatusOr<std::shared_ptr<const Identity>> identity;
+    if (spec.photo_sha256.empty()) {
+      identity = model_->NewIdentity(spec.spec, executor_->pool());
+    } else if (!face_models_) {
+      identity = absl::FailedPreconditionError("spec.photo: this server has no face models (" +
+                                               std::string(face_models_status_.message()) + ")");
+    } else {
+      const std::span<const uint8_t> photo(reinterpret_cast<const uint8_t*>(spec.photo.data()), spec.photo.size());
+      auto made = CreatePhotoIdentity(rig(), model_->generator(), *face_models_, photo, spec.spec, executor_->pool(),
+                                      "spec.photo");
+      if (made.ok()) identity = std::move(made->identity);
+      else identity = made.status();
+    }
     metrics_->identity_generate.Observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     return identity;
   });
@@ -66,6 +93,8 @@ ImageEncoding AvatarRuntime::Encoding(const std::string& identity_id, const Outp
   e.digital_source_type = model_->neural() ? kDigitalSourceTrainedAlgorithmic : kDigitalSourceAlgorithmic;
   e.identity_id = identity_id;
   e.model_fingerprint = fingerprint_;
+  const std::optional<ServerIdentitySpec> spec = registry_->Find(identity_id);
+  e.from_photo = spec && !spec->photo_sha256.empty();
   return e;
 }
 

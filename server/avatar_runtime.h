@@ -13,6 +13,7 @@
 #include "core/avatar/avatar.h"
 #include "core/avatar/avatar_model.h"
 #include "core/encode/image_encoder.h"
+#include "core/face/face_analysis.h"
 #include "core/head/face_anchors.h"
 #include "gaia/v1/avatar.pb.h"
 #include "server/executor.h"
@@ -44,6 +45,10 @@ class AvatarRuntime {
 
   // Executor thread only. NOT_FOUND for an unregistered id; a cache miss regenerates.
   absl::StatusOr<std::shared_ptr<const Identity>> IdentityFor(const std::string& id);
+  // Executor thread only. The identity of `spec` (cached under `id`): the generator's, or for a
+  // photo spec CreatePhotoIdentity's (core/photo) — INVALID_ARGUMENT "spec.photo: <reason>" for a
+  // photo without a usable face, FAILED_PRECONDITION naming --face-models when none are loaded.
+  absl::StatusOr<std::shared_ptr<const Identity>> Generate(const std::string& id, const ServerIdentitySpec& spec);
   // Gaussian outputs keep SH in world axes (so the identity-constant part stays constant).
   std::unique_ptr<Avatar> NewAvatar(std::shared_ptr<const Identity> identity, bool gaussian_output);
   ImageEncoding Encoding(const std::string& identity_id, const OutputSpec& output) const;
@@ -62,6 +67,8 @@ class AvatarRuntime {
   std::unique_ptr<IdentityCache> cache_;
   std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<Executor> executor_;
+  std::unique_ptr<FaceModels> face_models_;  // null when --face-models did not load
+  absl::Status face_models_status_;
 };
 
 }  // namespace gaia

@@ -74,12 +74,22 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::CreateIdentity(grpc::CallbackServer
   auto spec = SpecFromProto(request->spec(), runtime_.limits());
   if (!spec.ok()) return Finished(ctx, ToGrpc(spec.status()));
   const std::string id = IdentityId(runtime_.fingerprint(), *spec);
-  if (auto s = runtime_.registry().Put(id, *spec); !s.ok()) return Finished(ctx, ToGrpc(s));
+  const bool from_photo = !spec->photo_sha256.empty();
+  // A photo is checked (made into an identity) before anything is stored: a photo without a
+  // usable face leaves no trace.
+  if (!from_photo) {
+    if (auto s = runtime_.registry().Put(id, *spec); !s.ok()) return Finished(ctx, ToGrpc(s));
+  }
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
-  runtime_.executor().Post([this, reactor, response, id, spec = *spec] {
-    auto identity = runtime_.IdentityFor(id);
-    if (identity.ok()) runtime_.FillIdentity(id, spec, response);
-    reactor->Finish(identity.ok() ? grpc::Status::OK : ToGrpc(identity.status()));
+  runtime_.executor().Post([this, reactor, response, id, from_photo, spec = *std::move(spec)] {
+    auto identity = from_photo ? runtime_.Generate(id, spec) : runtime_.IdentityFor(id);
+    absl::Status status = identity.status();
+    if (status.ok() && from_photo) {
+      status = runtime_.registry().Put(id, spec);
+      if (!status.ok()) runtime_.cache().Erase(id);
+    }
+    if (status.ok()) runtime_.FillIdentity(id, spec, response);
+    reactor->Finish(status.ok() ? grpc::Status::OK : ToGrpc(status));
   });
   return reactor;
 }

@@ -93,6 +93,7 @@ std::string CanonicalSpec(const ServerIdentitySpec& s) {
   absl::StrAppend(&out, "shape=");
   for (size_t i = 0; i < n; ++i) absl::StrAppend(&out, FloatBits(s.spec.beta[i]), ",");
   absl::StrAppend(&out, "\ntruncation=", FloatBits(s.spec.truncation), "\n");
+  if (!s.photo_sha256.empty()) absl::StrAppend(&out, "photo=", s.photo_sha256, "\n");
   return out;
 }
 

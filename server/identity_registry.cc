@@ -18,6 +18,7 @@ std::string ToJson(const ServerIdentitySpec& s) {
   j["z"] = s.spec.z;
   j["shape"] = s.spec.beta;
   j["truncation"] = s.spec.truncation;
+  if (!s.photo_sha256.empty()) j["photo_sha256"] = s.photo_sha256;
   return j.dump();
 }
 
@@ -31,10 +32,25 @@ std::optional<ServerIdentitySpec> FromJson(const std::string& text) {
     s.spec.z = j.at("z").get<std::vector<float>>();
     s.spec.beta = j.at("shape").get<std::vector<float>>();
     s.spec.truncation = j.at("truncation").get<float>();
+    if (j.contains("photo_sha256")) s.photo_sha256 = j.at("photo_sha256").get<std::string>();
     return s;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }
+}
+
+fs::path PhotoPath(const std::string& dir, const std::string& id) { return fs::path(dir) / (id + ".photo"); }
+
+// The spec of DIR/<id>.json with its photo read back from DIR/<id>.photo (which must hash to the
+// spec's photo_sha256), or nullopt.
+std::optional<ServerIdentitySpec> ReadSpec(const std::string& dir, const std::string& id) {
+  const absl::StatusOr<std::string> text = ReadFileBytes((fs::path(dir) / (id + ".json")).string(), "registry");
+  std::optional<ServerIdentitySpec> spec = text.ok() ? FromJson(*text) : std::nullopt;
+  if (!spec || spec->photo_sha256.empty()) return spec;
+  absl::StatusOr<std::string> photo = ReadFileBytes(PhotoPath(dir, id).string(), "registry");
+  if (!photo.ok() || Sha256Hex(*photo) != spec->photo_sha256) return std::nullopt;
+  spec->photo = *std::move(photo);
+  return spec;
 }
 
 }  // namespace
@@ -52,9 +68,8 @@ absl::Status IdentityRegistry::Load(std::vector<std::string>* skipped) {
   for (const auto& entry : fs::directory_iterator(dir_)) {
     const fs::path p = entry.path();
     if (p.extension() != ".json") continue;  // leftover .tmp files of an interrupted write
-    const absl::StatusOr<std::string> text = ReadFileBytes(p.string(), "registry");
-    const auto spec = text.ok() ? FromJson(*text) : std::nullopt;
     const std::string id = p.stem().string();
+    const auto spec = ReadSpec(dir_, id);
     if (!spec || IdentityId(fingerprint_, *spec) != id) {
       if (skipped) skipped->push_back(p.string());
       continue;
@@ -68,6 +83,8 @@ absl::Status IdentityRegistry::Put(const std::string& id, const ServerIdentitySp
   std::lock_guard<std::mutex> lock(mu_);
   if (specs_.count(id)) return absl::OkStatus();
   if (!dir_.empty()) {
+    // The photo first: a spec file is never left without its photo.
+    if (!spec.photo_sha256.empty()) RETURN_IF_ERROR(WriteFileAtomically(PhotoPath(dir_, id).string(), spec.photo, "registry"));
     RETURN_IF_ERROR(WriteFileAtomically((fs::path(dir_) / (id + ".json")).string(), ToJson(spec), "registry"));
   }
   specs_[id] = spec;
@@ -82,9 +99,7 @@ std::optional<ServerIdentitySpec> IdentityRegistry::Find(const std::string& id) 
   if (dir_.empty() || id.size() != 64 || id.find_first_not_of("0123456789abcdef") != std::string::npos) {
     return std::nullopt;
   }
-  const absl::StatusOr<std::string> text = ReadFileBytes((fs::path(dir_) / (id + ".json")).string(), "registry");
-  if (!text.ok()) return std::nullopt;
-  const auto spec = FromJson(*text);
+  const auto spec = ReadSpec(dir_, id);
   if (!spec || IdentityId(fingerprint_, *spec) != id) return std::nullopt;
   specs_[id] = *spec;
   return spec;
@@ -96,6 +111,7 @@ bool IdentityRegistry::Remove(const std::string& id) {
   if (!dir_.empty()) {
     std::error_code ec;
     fs::remove(fs::path(dir_) / (id + ".json"), ec);
+    fs::remove(PhotoPath(dir_, id), ec);
   }
   return true;
 }

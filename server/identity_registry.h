@@ -4,7 +4,9 @@
 // directory each spec is a file DIR/identities/<id>.json written crash-safely (WriteFileAtomically:
 // temporary file, fsync, rename, fsync of the directory), so ids survive a restart (and a crash at any point
 // leaves either the old or the new state); files that do not parse, or whose content does not
-// hash to their name, are skipped at load and reported. Replicas may share the directory: an id
+// hash to their name, are skipped at load and reported. A photo identity's photo is the file
+// DIR/identities/<id>.photo beside its spec (written first; read back and checked against the
+// spec's photo_sha256; deleted with it) — the only place the server keeps a photo. Replicas may share the directory: an id
 // not known in memory is looked up on disk on first use. Thread-safe.
 #pragma once
 

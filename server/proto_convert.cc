@@ -32,6 +32,15 @@ absl::StatusOr<ServerIdentitySpec> SpecFromProto(const v1::IdentitySpec& p, cons
   s.spec.beta.assign(p.shape().begin(), p.shape().end());
   while (!s.spec.beta.empty() && s.spec.beta.back() == 0.0f) s.spec.beta.pop_back();
   s.spec.truncation = p.truncation() == 0 ? 0.7f : p.truncation();
+  if (!p.photo_sha256().empty()) return InvalidField("spec.photo_sha256", "output only: send the photo's bytes in spec.photo");
+  if (p.photo().size() > kMaxPhotoBytes) {
+    return InvalidField("spec.photo", absl::StrFormat("%d bytes, at most %d (10 MiB)", p.photo().size(), kMaxPhotoBytes));
+  }
+  if (!p.photo().empty()) {
+    s.photo = p.photo();
+    s.photo_sha256 = Sha256Hex(s.photo);
+    s.spec.beta.clear();  // the photo's fit gives β
+  }
   return s;
 }
 
@@ -41,6 +50,7 @@ void SpecToProto(const ServerIdentitySpec& s, v1::IdentitySpec* p) {
   p->mutable_z()->Assign(s.spec.z.begin(), s.spec.z.end());
   p->mutable_shape()->Assign(s.spec.beta.begin(), s.spec.beta.end());
   p->set_truncation(s.spec.truncation);
+  p->set_photo_sha256(s.photo_sha256);
 }
 
 absl::StatusOr<OutputSpec> OutputFromProto(const v1::OutputConfig& p, const ServerLimits& limits,

@@ -33,6 +33,9 @@ struct OutputSpec {
   bool gaussians() const { return format == v1::GAUSSIANS_F32 || format == v1::GAUSSIANS_F16; }
 };
 
+// The largest spec.photo accepted (ImageDecodeLimits' default, core/io/image_decode.h).
+inline constexpr size_t kMaxPhotoBytes = 10 * 1024 * 1024;
+
 absl::StatusOr<ServerIdentitySpec> SpecFromProto(const v1::IdentitySpec& proto, const ServerLimits& limits);
 void SpecToProto(const ServerIdentitySpec& spec, v1::IdentitySpec* proto);
 

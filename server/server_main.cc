@@ -9,6 +9,7 @@
 // with --http-port, "gaia-server viewer on http://HOST:P" (docs/viewer.md).
 // SIGTERM/SIGINT: health NOT_SERVING, refuse new work, let open streams finish with an in-band
 // status, shut down, exit 0.
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <cstdio>
@@ -22,9 +23,11 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_format.h"
+#include "core/face/face_analysis.h"
 #include "core/io/file_bytes.h"
 #include "server/avatar_service.h"
 #include "server/http/viewer_server.h"
+#include "server/proto_convert.h"
 #include "server/token_auth.h"
 #include "common/dashed_flags.h"
 
@@ -41,6 +44,8 @@ ABSL_FLAG(int, max_streams, 16, "open Animate streams at most");
 ABSL_FLAG(int, max_resolution, 2048, "largest image side");
 ABSL_FLAG(int, max_streams_per_client, 0, "open streams per client (its token, else its address); 0 = no limit");
 ABSL_FLAG(std::string, data_dir, "", "directory of the identity registry (empty = in memory)");
+ABSL_FLAG(std::string, face_models, gaia::kDefaultFaceModelsDir,
+          "face-api weights folder for identities from photos (deploy/fetch-face-models.sh)");
 ABSL_FLAG(int, metrics_port, -1, "Prometheus /metrics port on --host (0 = any free port, -1 = off)");
 ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS (with --tls-key)");
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
@@ -65,6 +70,8 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   o.max_resolution = absl::GetFlag(FLAGS_max_resolution);
   o.max_streams_per_client = absl::GetFlag(FLAGS_max_streams_per_client);
   o.data_dir = absl::GetFlag(FLAGS_data_dir);
+  o.face_models = absl::GetFlag(FLAGS_face_models);
+  o.face_models_set = o.face_models != gaia::kDefaultFaceModelsDir;
   o.uv_resolution = absl::GetFlag(FLAGS_uv_resolution);
   o.metrics_port = absl::GetFlag(FLAGS_metrics_port);
   o.http_port = absl::GetFlag(FLAGS_http_port);
@@ -158,7 +165,8 @@ int Serve(const ServerOptions& options) {
   }
   builder.AddListeningPort(absl::StrFormat("%s:%d", options.host, options.port), *credentials, &port);
   builder.RegisterService(&service);
-  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+  // A CreateIdentity request may carry a photo of up to kMaxPhotoBytes.
+  builder.SetMaxReceiveMessageSize(std::max<int>(options.max_message_bytes, kMaxPhotoBytes + (64 << 10)));
   builder.SetMaxSendMessageSize(options.max_message_bytes);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <string>
 
+#include "core/face/face_analysis.h"
+
 namespace gaia {
 
 struct ServerOptions {
@@ -19,6 +21,8 @@ struct ServerOptions {
   int max_streams_per_client = 0;    // 0 = no per-client limit (client = token, else peer address)
   int max_resolution = 2048;
   std::string data_dir;              // identity registry; empty = in memory
+  std::string face_models = kDefaultFaceModelsDir;  // face-api's weights (identities from photos)
+  bool face_models_set = false;      // --face-models given: a wrong folder stops the server
   int uv_resolution = 256;
   int metrics_port = -1;
   int http_port = -1;                // browser viewer (docs/viewer.md); 0 = any free port, −1 = off

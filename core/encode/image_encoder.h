@@ -4,7 +4,8 @@
 // JPEG or PNG file in memory through OpenImageIO, with provenance metadata: every image declares
 // itself synthetic (GAIA paper A.8) in an XMP packet — IPTC DigitalSourceType
 // (`algorithmicMedia` for procedural identities, `trainedAlgorithmicMedia` for neural ones),
-// the identity id and the model fingerprint — placed in a JPEG APP1 segment (after JFIF's APP0) or
+// the identity id, the model fingerprint and, for an identity made from a user's photo,
+// gaia:DerivedFromPhoto="true" — placed in a JPEG APP1 segment (after JFIF's APP0) or
 // a PNG iTXt chunk "XML:com.adobe.xmp" (after IHDR); the EXIF ImageDescription says the same in
 // words. Buffers are reused across frames.
 //
@@ -31,6 +32,7 @@ struct ImageEncoding {
   std::string digital_source_type = kDigitalSourceAlgorithmic;
   std::string identity_id;
   std::string model_fingerprint;
+  bool from_photo = false;  // the identity derives from a user's photo (gaia:DerivedFromPhoto="true")
 };
 
 // The XMP packet written into every image.
