@@ -13,7 +13,7 @@ endfunction()
 gaia_core_library(util DEPS Eigen3::Eigen absl::status absl::statusor absl::strings absl::str_format
                             Threads::Threads)
 gaia_core_library(render DEPS gaia_util)
-gaia_core_library(io DEPS gaia_render nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB)
+gaia_core_library(io DEPS gaia_render nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB PkgConfig::OIIO)
 gaia_core_library(encode DEPS gaia_render PRIVATE PkgConfig::OIIO ZLIB::ZLIB PkgConfig::ZSTD)
 gaia_core_library(head DEPS gaia_io)
 gaia_core_library(uv DEPS gaia_head)
@@ -26,5 +26,14 @@ find_library(DNNL_LIBRARY dnnl REQUIRED)
 target_include_directories(gaia_generator SYSTEM PRIVATE ${DNNL_INCLUDE_DIR})
 target_link_libraries(gaia_generator PRIVATE ${DNNL_LIBRARY})
 
+# core/face: face-api's nets (oneDNN fast path; it sets the OpenMP thread count of its calls,
+# libdnnl's own runtime libgomp) and tfjs' float32 arithmetic op by op: no multiply-add contraction.
+gaia_core_library(face DEPS gaia_io PRIVATE ${DNNL_LIBRARY} gomp)
+target_include_directories(gaia_face SYSTEM PRIVATE ${DNNL_INCLUDE_DIR})
+target_compile_options(gaia_face PRIVATE -ffp-contract=off)
+# core/photo fits the head to a photo's landmarks by robust least squares (libceres-dev).
+find_package(Ceres REQUIRED)
+gaia_core_library(photo DEPS gaia_avatar gaia_face PRIVATE Ceres::ceres)
+
 add_library(gaia_core INTERFACE)
-target_link_libraries(gaia_core INTERFACE gaia_avatar gaia_encode)
+target_link_libraries(gaia_core INTERFACE gaia_avatar gaia_encode gaia_photo)

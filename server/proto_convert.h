@@ -35,6 +35,9 @@ struct OutputSpec {
   }
 };
 
+// The largest spec.photo accepted (ImageDecodeLimits' default, core/io/image_decode.h).
+inline constexpr size_t kMaxPhotoBytes = 10 * 1024 * 1024;
+
 absl::StatusOr<ServerIdentitySpec> SpecFromProto(const v1::IdentitySpec& proto, const ServerLimits& limits);
 void SpecToProto(const ServerIdentitySpec& spec, v1::IdentitySpec* proto);
 
