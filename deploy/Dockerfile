@@ -16,11 +16,15 @@ FROM debian:bookworm-slim AS runtime
 RUN apt-get update -q \
  && apt-get install -y -q --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libopenimageio2.4 libzip4 zlib1g libssl3 \
-      libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0 libdnnl2 libzstd1 \
+      libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0 libdnnl2 libzstd1 libgomp1 \
+      libgoogle-glog0v6 libcholmod3 libcxsparse3 libatlas3-base \
       ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/gaia --create-home gaia
 COPY --from=build /out/ /usr/local/bin/
+# The face-api nets install-deps.sh fetched (npm, pinned by eval/package-lock.json): the default of
+# gaia-server's --face-models, so identities can be made from photos (docs/photo.md).
+COPY --from=build /usr/local/share/gaia/face-models/ /usr/local/share/gaia/face-models/
 USER 10001
 VOLUME ["/var/lib/gaia"]
 # 50051 gRPC, 9464 /metrics, 8080 the browser viewer (off unless run with `--http-port 8080`;
