@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "bench/bench_avatar_model.h"
 #include "core/avatar/avatar_model.h"
 #include "core/render/camera.h"
 #include "core/render/renderer.h"
@@ -14,18 +15,6 @@
 
 namespace gaia {
 namespace {
-
-// The embedded default (procedural head and generator) at T, assembled once.
-const AvatarModel& Model(int t) {
-  static std::map<int, std::unique_ptr<AvatarModel>> models;
-  std::unique_ptr<AvatarModel>& model = models[t];
-  if (!model) {
-    AvatarModelOptions options;
-    options.uv_resolution = t;
-    model = *AvatarModel::Load(options);
-  }
-  return *model;
-}
 
 IdentitySpec Spec(uint64_t seed) {
   IdentitySpec spec;
@@ -51,7 +40,7 @@ FlameParams Frame(int i) {
 }
 
 void BM_CreateIdentity(benchmark::State& state) {
-  const AvatarModel& model = Model(static_cast<int>(state.range(0)));
+  const AvatarModel& model = BenchAvatarModel(static_cast<int>(state.range(0)));
   ThreadPool pool(static_cast<int>(state.range(1)));
   uint64_t seed = 0;
   for (auto _ : state) {
@@ -63,7 +52,7 @@ void BM_CreateIdentity(benchmark::State& state) {
 BENCHMARK(BM_CreateIdentity)->Args({256, 1})->Args({256, 2})->Args({512, 2})->Unit(benchmark::kMillisecond);
 
 void BM_AvatarFrame(benchmark::State& state) {
-  const AvatarModel& model = Model(static_cast<int>(state.range(0)));
+  const AvatarModel& model = BenchAvatarModel(static_cast<int>(state.range(0)));
   ThreadPool pool(static_cast<int>(state.range(1)));
   const std::unique_ptr<Avatar> avatar_owner = model.NewAvatar(*model.NewIdentity(Spec(1), &pool), &pool);
   Avatar& avatar = *avatar_owner;
@@ -92,7 +81,7 @@ BENCHMARK(BM_AvatarFrame)->Args({256, 1})->Args({256, 2})->Args({512, 1})->Args(
 
 // Animate + render at 512² (the whole per-frame core work of a stream, before encoding).
 void BM_AvatarFrameAndRender(benchmark::State& state) {
-  const AvatarModel& model = Model(static_cast<int>(state.range(0)));
+  const AvatarModel& model = BenchAvatarModel(static_cast<int>(state.range(0)));
   ThreadPool pool(2);
   const std::unique_ptr<Avatar> avatar = model.NewAvatar(*model.NewIdentity(Spec(1), &pool), &pool);
   Renderer renderer(&pool);

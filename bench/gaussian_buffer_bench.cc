@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_avatar_model.h"
 #include "core/avatar/avatar_model.h"
 #include "core/encode/gaussian_buffer.h"
 #include "core/encode/gaussian_quantized.h"
@@ -16,17 +17,6 @@
 
 namespace gaia {
 namespace {
-
-const AvatarModel& Model(int t) {
-  static std::map<int, std::unique_ptr<AvatarModel>> models;
-  std::unique_ptr<AvatarModel>& model = models[t];
-  if (!model) {
-    AvatarModelOptions options;
-    options.uv_resolution = t;
-    model = *AvatarModel::Load(options);
-  }
-  return *model;
-}
 
 FlameParams Frame(int i) {
   SplitMix64 rng(2000 + i);
@@ -43,7 +33,7 @@ FlameParams Frame(int i) {
 constexpr int kFrames = 8;
 
 void BM_GaussianEncode(benchmark::State& state) {
-  const AvatarModel& model = Model(static_cast<int>(state.range(0)));
+  const AvatarModel& model = BenchAvatarModel(static_cast<int>(state.range(0)));
   const int format = static_cast<int>(state.range(1));
   ThreadPool pool(1);
   IdentitySpec spec;
