@@ -1,5 +1,8 @@
 #include "server/metrics.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 #include <grpcpp/grpcpp.h>
 #include <prometheus/collectable.h>
 #include <prometheus/metric_family.h>
@@ -86,11 +89,16 @@ ServerMetrics::ServerMetrics(const IdentityCache& cache)
 }
 
 int ServerMetrics::Serve(const std::string& address) {
-  exposer_ = std::make_unique<prometheus::Exposer>(address);
-  exposer_->RegisterCollectable(registry_);
-  exposer_->RegisterCollectable(cache_collector_);
-  const std::vector<int> ports = exposer_->GetListeningPorts();
-  return ports.empty() ? 0 : ports.front();
+  const size_t colon = address.rfind(':');
+  const std::string host = colon == std::string::npos ? address : address.substr(0, colon);
+  const int port = colon == std::string::npos ? 0 : std::atoi(address.c_str() + colon + 1);
+  auto endpoint = MetricsEndpoint::Start(host, port, {registry_, cache_collector_});
+  if (!endpoint.ok()) {
+    std::fprintf(stderr, "gaia-server: %s\n", std::string(endpoint.status().message()).c_str());
+    return 0;
+  }
+  endpoint_ = *std::move(endpoint);
+  return endpoint_->port();
 }
 
 void ServerMetrics::StreamRejected(const std::string& reason) { rejected_.Add({{"reason", reason}}).Increment(); }

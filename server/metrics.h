@@ -1,7 +1,7 @@
 // File: metrics.h
 //
-// ServerMetrics: the Prometheus metrics of gaia-server (prometheus-cpp), served by an Exposer on
-// --metrics-port. Base units, counters end in _total, no identity or stream ids in labels:
+// ServerMetrics: the Prometheus metrics of gaia-server (prometheus-cpp), served by a MetricsEndpoint
+// (metrics_endpoint.h) on --metrics-port. Base units, counters end in _total, no identity or stream ids in labels:
 //
 //   gaia_streams_active                       gauge
 //   gaia_streams_total / gaia_streams_rejected_total{reason}     counters
@@ -19,13 +19,13 @@
 #include <string>
 
 #include <prometheus/counter.h>
-#include <prometheus/exposer.h>
 #include <prometheus/gauge.h>
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
 
 #include "gaia/v1/avatar.pb.h"
 #include "server/identity_cache.h"
+#include "server/metrics_endpoint.h"
 
 namespace gaia {
 
@@ -58,7 +58,7 @@ class ServerMetrics {
   prometheus::Histogram &lbs_, &expression_, &lift_, &skin_, &render_, &encode_, &queue_;  // of stages_
   prometheus::Counter &jpeg_bytes_, &png_bytes_, &gaussian_bytes_;                       // of bytes_out_
   std::shared_ptr<prometheus::Collectable> cache_collector_;
-  std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<MetricsEndpoint> endpoint_;
 };
 
 }  // namespace gaia
