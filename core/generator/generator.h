@@ -41,6 +41,10 @@ struct IdentitySpec {
   std::vector<float> beta;         // FLAME shape β (≤ the head's n_shape; zero-padded)
   std::array<float, 25> camera = FrontalCameraLabel();  // π, the mapping's camera conditioning
   float truncation = 0.7f;         // ψ_trunc: w = lerp(w_avg, w, truncation)
+  // true: β = the seed's drawn shape + the spec's β (a seed identity). false: β is the spec's
+  // alone (a photo identity carries its fitted β; photo_identity.h). Not part of the id: only the
+  // photo path clears it, and a photo's id hashes the photo.
+  bool draw_shape = true;
 };
 
 // Per-identity state an expression branch precomputes once (e.g. the low-rank expression model,

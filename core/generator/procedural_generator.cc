@@ -166,7 +166,8 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
   const uint64_t seed = spec.z.empty() ? spec.seed : SeedOfLatent(spec.z);
   const IdentityTraits traits = DrawIdentityTraits(seed);
   GeneratedIdentity out;
-  out.beta = DrawIdentityShape(head, traits, seed);  // the seed's face, moved by the spec's β
+  // The seed's face, moved by the spec's β; or the spec's β alone (a photo's fitted shape).
+  out.beta = spec.draw_shape ? DrawIdentityShape(head, traits, seed) : std::vector<float>(head.n_shape, 0.0f);
   for (size_t k = 0; k < spec.beta.size(); ++k) {
     out.beta[k] = Clamp(out.beta[k] + spec.beta[k], -kMaxCoefficient, kMaxCoefficient);
   }

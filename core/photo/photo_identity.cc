@@ -16,6 +16,7 @@ absl::StatusOr<PhotoIdentity> CreatePhotoIdentityFromFit(const AvatarRig& rig, c
   PhotoIdentity out;
   out.fit = std::move(fit);
   spec.beta = out.fit.fit.params.shape;
+  spec.draw_shape = false;  // the identity's shape is the fitted β alone, not added to the seed's
   ASSIGN_OR_RETURN(GeneratedIdentity generated, generator.GenerateIdentity(spec, pool));
   ASSIGN_OR_RETURN(out.texture, ApplyPhotoTexture(rig, generator.activation(), out.fit.image, out.fit.fit, generated.maps));
   out.identity = LiftIdentity(rig, generator.activation(), std::make_shared<const GeneratedIdentity>(std::move(generated)), pool);

@@ -43,6 +43,21 @@ TEST(ProceduralGenerator, ExplicitLatentSelectsTheIdentity) {
   EXPECT_NE(x->maps.values, z->maps.values);
 }
 
+// A seed identity's β is its drawn shape plus the spec's; with draw_shape off (a photo identity)
+// it is the spec's β alone, zero-padded, while the paint still follows the seed.
+TEST(ProceduralGenerator, DrawShapeOffKeepsTheSpecsBetaAlone) {
+  const TestPipeline p = MakePipeline(ProceduralHeadShared(), 32, 0);
+  const IdentitySpec drawn{.seed = 7, .beta = {0.5f, -0.25f}};
+  IdentitySpec alone = drawn;
+  alone.draw_shape = false;
+  const GeneratedIdentity a = p.generator->GenerateIdentity(drawn, nullptr).value();
+  const GeneratedIdentity b = p.generator->GenerateIdentity(alone, nullptr).value();
+  ASSERT_EQ(b.beta.size(), static_cast<size_t>(p.rig->head->n_shape));
+  for (size_t l = 0; l < b.beta.size(); ++l) EXPECT_EQ(b.beta[l], l < 2 ? drawn.beta[l] : 0.0f) << l;
+  EXPECT_NE(a.beta, b.beta) << "seed 7 should draw a shape of its own";
+  EXPECT_EQ(a.w_s, b.w_s);
+}
+
 TEST(ProceduralGenerator, RejectsMalformedSpecsNamingTheField) {
   const TestPipeline p = MakePipeline(ProceduralHeadShared(), 32, 0);
   IdentitySpec too_long;

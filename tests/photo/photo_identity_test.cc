@@ -70,12 +70,15 @@ TEST(CreatePhotoIdentity, DeterministicWithTheFittedShapeAndOnlyColourChanged) {
   const PhotoIdentity b = CreatePhotoIdentity(*rig, generator, Models(), Bytes(astronaut), {.seed = 4}, nullptr).value();
   EXPECT_EQ(a.identity->generated->maps.values, b.identity->generated->maps.values);
   EXPECT_EQ(a.identity->lifted.sh, b.identity->lifted.sh);
-  // The identity carries the fitted β and nothing of the expression (that is the stream's).
+  // The identity carries the fitted β alone (no shape drawn from the seed) and nothing of the
+  // expression (that is the stream's).
   const std::vector<float>& beta = a.identity->generated->beta;
-  for (size_t l = 0; l < a.fit.fit.params.shape.size(); ++l) EXPECT_EQ(beta[l], a.fit.fit.params.shape[l]);
+  for (size_t l = 0; l < beta.size(); ++l) {
+    EXPECT_EQ(beta[l], l < a.fit.fit.params.shape.size() ? a.fit.fit.params.shape[l] : 0.0f) << "beta[" << l << "]";
+  }
   EXPECT_GT(a.texture.seen_texels, 1000);
   // Ā differs from the plain procedural identity's only in colour.
-  const GeneratedIdentity plain = generator.GenerateIdentity({.seed = 4, .beta = beta}, nullptr).value();
+  const GeneratedIdentity plain = generator.GenerateIdentity({.seed = 4, .beta = beta, .draw_shape = false}, nullptr).value();
   ASSERT_EQ(plain.maps.values.size(), a.identity->generated->maps.values.size());
   size_t colour_changed = 0;
   for (size_t i = 0; i < plain.maps.values.size(); ++i) {
