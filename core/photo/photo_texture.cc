@@ -43,6 +43,23 @@ CameraMesh PoseInCamera(const HeadModel& head, const LandmarkFit& fit) {
   return m;
 }
 
+// The triangles that hide what is behind them: all but the hair shell's (the "hair" region: a
+// surface hair Gaussians are bound to, transparent until hair is placed on it), which would
+// otherwise cover the forehead, temples and cheeks it lies over.
+Faces3i OccludingFaces(const HeadModel& head) {
+  const auto hair = head.masks.find("hair");
+  if (hair == head.masks.end() || hair->second.empty()) return head.faces;
+  std::vector<bool> in_hair(head.num_vertices(), false);
+  for (int v : hair->second) in_hair[v] = true;
+  std::vector<int> kept;
+  for (int t = 0; t < head.num_faces(); ++t) {
+    if (!(in_hair[head.faces(t, 0)] && in_hair[head.faces(t, 1)] && in_hair[head.faces(t, 2)])) kept.push_back(t);
+  }
+  Faces3i out(static_cast<int>(kept.size()), 3);
+  for (size_t k = 0; k < kept.size(); ++k) out.row(static_cast<int>(k)) = head.faces.row(kept[k]);
+  return out;
+}
+
 double SmoothStep(double e0, double e1, double x) {
   const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
   return t * t * (3 - 2 * t);
@@ -218,7 +235,7 @@ absl::StatusOr<PhotoTextureReport> ApplyPhotoTexture(const AvatarRig& rig, const
 
   const CameraMesh mesh = PoseInCamera(head, fit);
   const double depth_scale = std::min(1.0, double(o.max_depth_side) / std::max(photo.width, photo.height));
-  const DepthBuffer depth = RasterizeDepth(mesh.points, head.faces, fit.camera, depth_scale);
+  const DepthBuffer depth = RasterizeDepth(mesh.points, OccludingFaces(head), fit.camera, depth_scale);
   std::vector<TexelSample> s = SampleTexels(b, region, mesh, depth, photo, fit.camera, o);
 
   PhotoTextureReport report;

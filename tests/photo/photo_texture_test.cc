@@ -35,7 +35,8 @@ struct Scene {
   Rgb8Image photo;
 };
 
-// The head (neutral, rest pose) seen from `yaw`, each pixel the albedo of the nearest surface
+// The head (neutral, rest pose, without its transparent hair shell) seen from `yaw`, each pixel
+// the albedo of the nearest surface
 // point times `shading(n)` (n: the camera-space normal of the triangle), background grey.
 Scene MakeScene(double yaw, double shading_x) {
   Scene s;
@@ -51,8 +52,13 @@ Scene MakeScene(double yaw, double shading_x) {
   }
   std::vector<double> zbuf(384 * 384, 1e9);
   std::vector<Vec3d> colour(384 * 384, Vec3d::Constant(0.5));
+  std::vector<bool> hair(head.num_vertices(), false);  // the hair shell is transparent (no hair on it yet)
+  if (head.masks.count("hair")) {
+    for (int v : head.masks.at("hair")) hair[v] = true;
+  }
   for (int t = 0; t < head.num_faces(); ++t) {
     const int ia = head.faces(t, 0), ib = head.faces(t, 1), ic = head.faces(t, 2);
+    if (hair[ia] && hair[ib] && hair[ic]) continue;
     auto px = [&](int v) { return Vec2d(cam.fx * c[v].x() / c[v].z() + cam.cx, cam.fy * c[v].y() / c[v].z() + cam.cy); };
     const Vec2d a = px(ia), b = px(ib), d = px(ic);
     const double area = (b.x() - a.x()) * (d.y() - a.y()) - (b.y() - a.y()) * (d.x() - a.x());
