@@ -8,6 +8,8 @@
 #include "absl/strings/str_format.h"
 #include "ceres/ceres.h"
 #include "ceres/normal_prior.h"
+#include "core/head/lbs.h"
+#include "core/photo/jaw_contour.h"
 #include "core/photo/landmark_model.h"
 #include "core/util/status_macros.h"
 
@@ -296,6 +298,18 @@ absl::StatusOr<LandmarkFit> FitLandmarks(const HeadModel& head, const Landmarks6
   int iterations = Solve(model, frame, points, scale, o, {.rigid = true}, x);
   iterations += Solve(model, frame, points, scale, o, {.rigid = false}, x);
   LandmarkFit fit = ResultOf(model, frame, points, width, height, o, x);
+  if (o.contour_rounds > 0 && !head.landmarks.inner_only()) {
+    // The jaw line slides onto the fitted head's silhouette, then everything is solved again.
+    const JawContour contour(head);
+    LbsEngine lbs(head);
+    PosedHead posed;
+    for (int round = 0; round < o.contour_rounds; ++round) {
+      lbs.Pose(fit.params, posed);
+      const LandmarkModel moved(head, contour.Rebind(head.landmarks, posed.vertices, fit.camera), o.n_shape, o.n_expr);
+      iterations += Solve(moved, frame, points, scale, o, {.rigid = false}, x);
+      fit = ResultOf(moved, frame, points, width, height, o, x);
+    }
+  }
   fit.iterations = iterations;
   return fit;
 }

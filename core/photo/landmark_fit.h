@@ -18,7 +18,8 @@
 //
 // Two stages: the rigid pose alone on the inner points from a frontal start (R = OrbitCamera's
 // yaw 0, t placing the model's landmark centroid on the detected one at the depth that matches
-// their spreads), then everything.
+// their spreads), then everything; then contour_rounds times the jaw line's cheek points are
+// re-bound to the fitted head's silhouette (JawContour) and everything is solved again.
 //
 //   ASSIGN_OR_RETURN(LandmarkFit fit, FitLandmarks(head, face->landmarks, photo.width, photo.height));
 //   fit.params;   // β, ψ, jaw_pose, eyelids (rotation, translation zero: the pose is in fit.camera)
@@ -54,6 +55,7 @@ struct LandmarkFitOptions {
   double eyelid_min = -0.3;
   double jaw_min = -0.05, jaw_max = 0.6;
   int max_iterations = 100;
+  int contour_rounds = 2;  // jaw-line re-bindings to the fitted silhouette (jaw_contour.h), each re-solved
   double temporal_weight = 0.1;  // FitLandmarksNext: pull of ψ, jaw, eyelids toward the previous frame
 };
 

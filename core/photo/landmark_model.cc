@@ -10,7 +10,8 @@ Vec3d BasisAt(const MatXfR& basis, int row, int v) {
 
 }  // namespace
 
-LandmarkModel::LandmarkModel(const HeadModel& head, int n_shape, int n_expr) : n_shape_(n_shape), n_expr_(n_expr) {
+LandmarkModel::LandmarkModel(const HeadModel& head, const LandmarkEmbedding& embedding, int n_shape, int n_expr)
+    : n_shape_(n_shape), n_expr_(n_expr) {
   const int k_dims = n_shape + n_expr;
   // Component l of c is shapedirs row l (β) or n_shape_head + (l − n_shape) (ψ).
   auto component_row = [&](int l) { return l < n_shape ? l : head.n_shape + (l - n_shape); };
@@ -28,11 +29,11 @@ LandmarkModel::LandmarkModel(const HeadModel& head, int n_shape, int n_expr) : n
     Point& pt = points_[i];
     pt.p.dirs.setZero(3, k_dims);
     pt.q.dirs.setZero(3, k_dims);
-    if (!head.landmarks.defined(i)) continue;
+    if (!embedding.defined(i)) continue;
     pt.defined = true;
     for (int corner = 0; corner < 3; ++corner) {
-      const int v = head.faces(head.landmarks.face[i], corner);
-      const double b = head.landmarks.bary[i][corner];
+      const int v = head.faces(embedding.face[i], corner);
+      const double b = embedding.bary[i][corner];
       const double bw = b * head.weights(v, kJawJoint);
       const Vec3d t = head.v_template.row(v).transpose().cast<double>();
       pt.p.constant += b * t;

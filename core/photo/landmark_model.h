@@ -32,7 +32,9 @@ namespace gaia {
 class LandmarkModel {
  public:
   // `head` must be valid (ValidateHeadModel); n_shape ≤ head.n_shape, n_expr ≤ head.n_expr.
-  LandmarkModel(const HeadModel& head, int n_shape, int n_expr);
+  LandmarkModel(const HeadModel& head, int n_shape, int n_expr) : LandmarkModel(head, head.landmarks, n_shape, n_expr) {}
+  // The same with another embedding of the head's surface (jaw_contour.h re-binds the jaw line).
+  LandmarkModel(const HeadModel& head, const LandmarkEmbedding& embedding, int n_shape, int n_expr);
 
   int n_shape() const { return n_shape_; }
   int n_expr() const { return n_expr_; }

@@ -3,16 +3,15 @@
 // find the 68 landmarks, FitLandmarks fits the procedural head to them, and the fitted view is
 // compared with the true one.
 //
-// Measured (2026-12-18, main's procedural avatar): yaw MAE 3.2°, pitch MAE 5.3°: the issue's 3°
-// is NOT met. The cause is upstream of the fit: on these renders face-api places the landmarks
-// 3–20 px (of a ~240 px face) away from the head's own landmark embedding (jaw line ~19 px higher,
-// brows ~10 px, nose bridge ~7 px lower at the frontal view), so every view's pitch carries a
-// common offset (+6–8°) and yaw is under-read (±25° → ±18°). On landmarks that agree with the
-// embedding the fit is exact (landmark_fit_test.cc). This test therefore checks what the fit
-// controls, as a regression guard at the measured level: yaw MAE ≤ 3.5° and the pitch MAE after
-// removing the common offset (the mean signed error over the frontal renders, measured 3.1°)
-// ≤ 3.5°, with the raw figures printed. A negative control shows
-// the set tells views apart: answering "frontal" for every render misses by 8.8° on average.
+// Measured (2026-12-18, issue 16's head, the jaw line re-bound to the silhouette, jaw_contour.h):
+// yaw MAE 2.93° (3.86° with fixed jaw points), pitch MAE 6.44°: the issue's 3° is met for yaw
+// and NOT for pitch. Pitch's cause is upstream of the fit: on these renders face-api places the
+// landmarks 3–20 px (of a ~240 px face) away from the head's own landmark embedding (jaw line
+// higher, brows ~10 px, nose bridge ~7 px lower at the frontal view), so every view's pitch
+// carries a common offset (+8.0°); without it the pitch MAE is 2.82°. This test asserts the
+// issue's 3° on yaw and, on pitch, 3° after removing the common offset (the mean signed error
+// over the frontal renders), with the raw figures printed. A negative control shows the set
+// tells views apart: answering "frontal" for every render misses by 8.8° on average.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -111,8 +110,8 @@ TEST(LandmarkFitRender, FittedViewOfRenders) {
   const double n = static_cast<double>(renders.size());
   std::printf("MAE over %d renders: yaw %.2f°, pitch %.2f° (common offset %+.2f°; without it %.2f°); frontal guess %.2f°\n",
               static_cast<int>(n), yaw_sum / n, pitch_raw / n, frontal_pitch_bias, pitch_relative / n, frontal_sum / n);
-  EXPECT_LE(yaw_sum / n, 3.5);
-  EXPECT_LE(pitch_relative / n, 3.5);
+  EXPECT_LE(yaw_sum / n, 3.0);         // the issue's target
+  EXPECT_LE(pitch_relative / n, 3.0);  // the target less the embedding's common pitch offset
   EXPECT_GT(frontal_sum / n, 6.0);  // negative control: the views differ by far more than the tolerance
 }
 

@@ -4,11 +4,14 @@
 // not). The fit on face-api's landmarks of real renders is landmark_fit_render_test.cc.
 #include "core/photo/landmark_fit.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/head/landmark_embedding.h"
 #include "core/head/lbs.h"
 #include "core/head/procedural_head.h"
+#include "core/photo/jaw_contour.h"
 #include "core/photo/landmark_model.h"
 #include "core/photo/view_angles.h"
 #include "core/util/rng.h"
@@ -30,17 +33,26 @@ FlameParams RandomParams(uint64_t seed, int n_shape, int n_expr) {
   return p;
 }
 
-// The 68 landmarks of `params` projected by `camera` (the renders' landmarks_2d).
-Landmarks68 ProjectedLandmarks(const FlameParams& params, const Camera& camera) {
+// The 68 landmarks of `params` on `embedding` (default: the head's) projected by `camera` (the
+// renders' landmarks_2d).
+Landmarks68 ProjectedLandmarks(const FlameParams& params, const Camera& camera,
+                               const LandmarkEmbedding* embedding = nullptr) {
   const HeadModel& head = ProceduralHead();
   const PosedHead posed = PoseHeadReference(head, params);
-  const Points3f l = LandmarkPoints(head.landmarks, head.faces, posed.vertices);
+  const Points3f l = LandmarkPoints(embedding ? *embedding : head.landmarks, head.faces, posed.vertices);
   Landmarks68 out{};
   for (int i = 0; i < kNumLandmarks; ++i) {
     const Vec3d c = camera.rotation() * l.row(i).transpose().cast<double>() + camera.translation();
     out[i] = Vec2d(camera.fx * c.x() / c.z() + camera.cx, camera.fy * c.y() / c.z() + camera.cy);
   }
   return out;
+}
+
+// The same with the jaw line where a detector sees it: on the head's silhouette (JawContour).
+Landmarks68 SilhouetteLandmarks(const FlameParams& params, const Camera& camera) {
+  const HeadModel& head = ProceduralHead();
+  const LandmarkEmbedding e = JawContour(head).Rebind(head.landmarks, PoseHeadReference(head, params).vertices, camera);
+  return ProjectedLandmarks(params, camera, &e);
 }
 
 TEST(LandmarkModel, EqualsLbsOfTheFullMesh) {
@@ -96,7 +108,10 @@ struct View {
 struct FitErrors {
   double yaw = 0, pitch = 0, roll = 0, rms_px = 0, jaw = 0;
 };
-FitErrors FitExactProjections(const LandmarkFitOptions& options) {
+// The points are the fixed embedding's (no silhouette), so the jaw line's re-binding to the
+// silhouette is off unless `silhouette_jaw`: then the jaw line is JawContour's of the true head.
+FitErrors FitExactProjections(LandmarkFitOptions options, bool silhouette_jaw = false) {
+  if (!silhouette_jaw) options.contour_rounds = 0;
   const View views[] = {{0, 0}, {-30, 0}, {30, 0}, {15, -10}, {-20, 12}, {40, 5}};
   FitErrors worst;
   uint64_t seed = 10;
@@ -104,8 +119,9 @@ FitErrors FitExactProjections(const LandmarkFitOptions& options) {
     const FlameParams truth = RandomParams(seed++, 14, 14);
     const Camera camera = OrbitCamera({.yaw = view.yaw_deg * kDeg, .pitch = view.pitch_deg * kDeg,
                                        .radius = 2.7, .target = Vec3d(0, 0.02, 0)}, 512, 512);
-    const absl::StatusOr<LandmarkFit> fit =
-        FitLandmarks(ProceduralHead(), ProjectedLandmarks(truth, camera), 512, 512, options);
+    const absl::StatusOr<LandmarkFit> fit = FitLandmarks(
+        ProceduralHead(), silhouette_jaw ? SilhouetteLandmarks(truth, camera) : ProjectedLandmarks(truth, camera), 512,
+        512, options);
     EXPECT_TRUE(fit.ok()) << fit.status();
     if (!fit.ok()) continue;
     worst.yaw = std::max(worst.yaw, std::abs(fit->view.yaw / kDeg - view.yaw_deg));
@@ -140,6 +156,25 @@ TEST(FitLandmarks, DefaultPriorsBiasTheViewLittle) {
   EXPECT_LT(e.roll, 0.5);
   EXPECT_LT(e.rms_px, 0.3);  // of a face ~70 px across
   EXPECT_LT(e.jaw, 0.05);
+}
+
+// A jaw line on the silhouette (JawContour's of the true head): with the re-binding the view is
+// recovered to a few degrees (measured 2.55° worst, over views up to 40°: the re-binding starts
+// from the fixed points' fit and its band runs only from the midline to the embedded point, so
+// it is not exact); with it off the fixed cheek points pull the turned views far away (measured
+// 19.5°, the negative control).
+TEST(FitLandmarks, RecoversTheViewWithTheJawLineOnTheSilhouette) {
+  LandmarkFitOptions o;
+  o.fit_focal = false;
+  o.shape_prior = o.expr_prior = o.jaw_prior = o.eyelid_prior = 1e-4;
+  o.jaw_line_weight = 1.0;
+  const FitErrors with = FitExactProjections(o, /*silhouette_jaw=*/true);
+  EXPECT_LT(with.yaw, 3.0);
+  EXPECT_LT(with.pitch, 3.0);
+  o.contour_rounds = 0;
+  const FitErrors without = FitExactProjections(o, /*silhouette_jaw=*/true);
+  std::printf("silhouette jaw line: worst yaw error %.3f° with the re-binding, %.3f° without\n", with.yaw, without.yaw);
+  EXPECT_GT(without.yaw, 3 * with.yaw);
 }
 
 TEST(FitLandmarks, NegativeControlMirroredPhotoGivesTheOppositeYaw) {
