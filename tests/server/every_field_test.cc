@@ -182,7 +182,7 @@ TEST_F(ServerEveryField, EveryPoseAndExpressionFieldChangesTheGaussians) {
     for (const auto& [field, zero] : FieldZeroers()) {
       FlameParams without = frame.params;
       zero(without);
-      EXPECT_NE(expected_->Gaussians(without).positions, full.positions) << field << " has no effect";
+      EXPECT_TRUE(expected_->Gaussians(without).positions != full.positions) << field << " has no effect";
     }
   }
 }

@@ -203,7 +203,7 @@ TEST_F(ServerImages, JpegIsWithinPsnrAndQualityTradesBytesForErrorMonotonically)
     EXPECT_GT(jpeg.size(), previous_bytes) << "quality " << quality << " should take more bytes";
     EXPECT_LT(error, previous_error) << "quality " << quality << " should be closer to the exact frame";
     if (quality == 90) {
-      EXPECT_EQ(jpeg, default_quality) << "jpeg_quality 0 means 90";
+      EXPECT_TRUE(jpeg == default_quality) << "jpeg_quality 0 means 90: " << jpeg.size() << " bytes vs " << default_quality.size();
     }
     previous_bytes = jpeg.size();
     previous_error = error;
