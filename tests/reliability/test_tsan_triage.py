@@ -150,12 +150,15 @@ class TriageTest(unittest.TestCase):
         self.assertFalse(self.judge(SERIALIZED_SLICE_SENT))
 
     def test_suppressions_hide_no_finding_but_grpcs_own_buffers(self):
-        for report in (GAIA_WRITES_AFTER_HANDOFF, GAIA_BUFFER_SENT, MISSING_LOCK):
+        gaia_buffer_copied = GAIA_WRITES_AFTER_HANDOFF.replace(SENDMSG, INSIDE_GRPC_COPY)
+        for report in (GAIA_WRITES_AFTER_HANDOFF, GAIA_BUFFER_SENT, MISSING_LOCK, gaia_buffer_copied):
             self.assertFalse(suppressed(report, supp_patterns()))
         self.assertTrue(suppressed(SERIALIZED_SLICE_SENT, supp_patterns()))
-        # The lines they replace hid the first two.
+        # The lines they replace hid them: `race:tcp_send` the first two, `race:grpc_slice_copy`
+        # gRPC copying a buffer gaia wrote after handing it over.
         self.assertTrue(suppressed(GAIA_WRITES_AFTER_HANDOFF, ["tcp_send"]))
         self.assertTrue(suppressed(GAIA_BUFFER_SENT, ["tcp_send"]))
+        self.assertTrue(suppressed(gaia_buffer_copied, ["grpc_slice_copy"]))
 
     def test_paths_relative_to_the_build_directory_are_gaias(self):
         self.assertTrue(tsan_triage.judge(MISSING_LOCK_RELATIVE, ROOT, ROOT + "build/tsan")[0])
