@@ -17,6 +17,11 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
 option(GAIA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GAIA_BUILD_BENCH "Build the Google Benchmark suites" ON)
 option(GAIA_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+# The sanitizer presets (debug, tsan) compile each library and program as a few unity sources:
+# CI builds them from scratch, and most of a file's compile time is the headers it shares with
+# its neighbours. Names in anonymous namespaces must therefore be unique within a library.
+# Release builds compile file by file (their floats, which identity ids pin, depend on inlining).
+option(GAIA_UNITY_LIBRARIES "Unity-build the libraries and programs (not tests, fuzz, bench)" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -39,12 +44,15 @@ target_compile_options(gaia_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror=
 add_library(gaia_arch INTERFACE)
 target_compile_options(gaia_arch INTERFACE ${GAIA_ARCH_FLAGS})
 
+set(CMAKE_UNITY_BUILD ${GAIA_UNITY_LIBRARIES})
 add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(tools)
 add_subdirectory(server)
 add_subdirectory(client)
+# Test, fuzz and benchmark files share helper names in their anonymous namespaces.
+set(CMAKE_UNITY_BUILD OFF)
 
 if(GAIA_BUILD_TESTS)
   enable_testing()

@@ -5,6 +5,14 @@ function(gaia_core_library folder)
   cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
   add_library(gaia_${folder} STATIC ${sources})
+  # A file with its own code-generation pragmas (a target ISA, no FMA contraction for a
+  # reference path) compiles alone: in a unity source they would reach the files after it.
+  foreach(source IN LISTS sources)
+    file(STRINGS ${source} pragmas REGEX "^#pragma (GCC|STDC|clang) ")
+    if(pragmas)
+      set_source_files_properties(${source} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+    endif()
+  endforeach()
   target_include_directories(gaia_${folder} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(gaia_${folder} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE} gaia_warnings gaia_arch)
   target_compile_options(gaia_${folder} PUBLIC ${GAIA_ARCH_FLAGS})
@@ -15,6 +23,9 @@ gaia_core_library(util DEPS Eigen3::Eigen absl::status absl::statusor absl::stri
 gaia_core_library(render DEPS gaia_util)
 gaia_core_library(io DEPS gaia_render nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB)
 gaia_core_library(encode DEPS gaia_render PRIVATE PkgConfig::OIIO ZLIB::ZLIB PkgConfig::ZSTD)
+# Until their byte readers are one: gaussian_quantized.cc defines helpers of the same names as
+# gaussian_buffer.cc, so it stays out of the encode library's unity source.
+set_source_files_properties(encode/gaussian_quantized.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 gaia_core_library(head DEPS gaia_io)
 gaia_core_library(uv DEPS gaia_head)
 gaia_core_library(attributes DEPS gaia_uv)

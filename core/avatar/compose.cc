@@ -1,9 +1,9 @@
 #include "core/avatar/compose.h"
 
+#include "core/avatar/gaussian_chunk.h"
+
 namespace gaia {
 namespace {
-
-constexpr int kChunk = 2048;
 
 // The first channel δA may change at a texel of M: every channel in the mouth, from the
 // rotation on elsewhere (position and scale offsets are the mouth's only, Sec. 3.4.1–3.4.2).
@@ -18,7 +18,7 @@ void ComposeMaps(const AttributeMaps& mean, const AttributeMaps& delta, const Av
                  ComposedMaps& out) {
   const std::vector<int>& texels = rig.mask_texels;
   const int n = static_cast<int>(texels.size());
-  ForChunks(pool, n, kChunk, [&](int begin, int end) {
+  ForChunks(pool, n, kGaussianChunk, [&](int begin, int end) {
     for (int m = begin; m < end; ++m) {
       const int t = texels[m];
       const float* base = mean.texel(t);
@@ -58,7 +58,7 @@ void ComposeAgoraGaussian(const float* a, const float* d, const ActivationConsta
 
 void ComposeAgora(const AttributeMaps& mean, const AttributeMaps& delta, const AvatarRig& rig,
                   const ActivationConstants& k, ThreadPool* pool, LiftedAttributes& out) {
-  ForChunks(pool, rig.size(), kChunk, [&](int begin, int end) {
+  ForChunks(pool, rig.size(), kGaussianChunk, [&](int begin, int end) {
     float a[kAttrChannels], d[kAttrChannels];
     for (int g = begin; g < end; ++g) {
       SampleTaps(mean, rig.taps[g], a);

@@ -1,9 +1,9 @@
 #include "core/avatar/lift.h"
 
+#include "core/avatar/gaussian_chunk.h"
+
 namespace gaia {
 namespace {
-
-constexpr int kChunk = 2048;
 
 // a = I(A, t) for the 22 raw channels (Eq. 7), with A the composed value on the texels of M and
 // Ā elsewhere; returns the attribute groups δA changed under the taps.
@@ -49,7 +49,7 @@ void Lift(const AvatarRig& rig, const Identity& identity, const ComposedMaps& co
   // Eq. 7–8 (and 9's offset) where A differs from Ā.
   const AttributeMaps& mean = identity.generated->maps;
   const std::vector<int>& list = rig.expression_gaussians;
-  ForChunks(pool, static_cast<int>(list.size()), kChunk, [&](int begin, int end) {
+  ForChunks(pool, static_cast<int>(list.size()), kGaussianChunk, [&](int begin, int end) {
     float a[kAttrChannels];
     for (int n = begin; n < end; ++n) {
       const int g = list[n];
@@ -63,7 +63,7 @@ void Lift(const AvatarRig& rig, const Identity& identity, const ComposedMaps& co
   });
   // Eq. 9: μ_T = I'(V_T) + γ_p·tanh(I(A_p, t)), every Gaussian.
   const UvBindings& b = *rig.bindings;
-  ForChunks(pool, b.size(), kChunk, [&](int begin, int end) {
+  ForChunks(pool, b.size(), kGaussianChunk, [&](int begin, int end) {
     for (int g = begin; g < end; ++g) {
       const Eigen::Vector3i& v = b.vertices[g];
       const Vec3f& w = b.bary[g];

@@ -2,13 +2,12 @@
 
 #include <array>
 
+#include "core/avatar/gaussian_chunk.h"
 #include "core/avatar/polar_rotation.h"
 #include "core/render/sh_rotation.h"
 
 namespace gaia {
 namespace {
-
-constexpr int kChunk = 2048;
 
 void StoreRotation(const Eigen::Quaternionf& q, int g, GaussianCloud& cloud) {
   float* out = cloud.rotations.data() + 4 * static_cast<size_t>(g);
@@ -31,7 +30,7 @@ void Skin(const AvatarRig& rig, const TemplateGaussians& templ, const PosedHead&
     joint_quaternion[j] = Eigen::Quaternionf(joint_rotation[j]);
   }
   const Vec3f translation(frame.translation[0], frame.translation[1], frame.translation[2]);
-  ForChunks(pool, b.size(), kChunk, [&](int begin, int end) {
+  ForChunks(pool, b.size(), kGaussianChunk, [&](int begin, int end) {
     for (int g = begin; g < end; ++g) {
       const Eigen::Vector3i& v = b.vertices[g];
       const Vec3f& w = b.bary[g];
@@ -75,7 +74,7 @@ void SkinAgora(const AvatarRig& rig, const LiftedAttributes& lifted, const Posed
   const Points3f& v = posed.vertices;  // skinned, eyelids and translation included
   const Mat3f r0 = posed.joint_world[0].topLeftCorner<3, 3>();
   const Eigen::Quaternionf q0(r0);
-  ForChunks(pool, b.size(), kChunk, [&](int begin, int end) {
+  ForChunks(pool, b.size(), kGaussianChunk, [&](int begin, int end) {
     for (int g = begin; g < end; ++g) {
       const Vec3f mu = InterpolateVertices(b, g, v) + r0 * Eigen::Map<const Vec3f>(lifted.offsets.data() + 3 * g);
       const float* qt = lifted.rotations.data() + 4 * g;
