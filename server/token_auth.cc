@@ -43,6 +43,7 @@ absl::StatusOr<std::set<std::string>> ReadTokenFile(const std::string& path) {
 }
 
 bool TokenAuthProcessor::Accepts(std::string_view presented) const {
+  std::lock_guard<std::mutex> lock(mu_);
   bool ok = false;
   for (const std::string& token : tokens_) ok |= ConstantTimeEquals(presented, token);
   return ok;

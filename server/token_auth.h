@@ -8,6 +8,7 @@
 // over a secure channel: TLS (--tls-cert/--tls-key), or local credentials on loopback.
 #pragma once
 
+#include <mutex>
 #include <set>
 #include <string>
 
@@ -26,13 +27,19 @@ absl::StatusOr<std::set<std::string>> ReadTokenFile(const std::string& path);
 
 class TokenAuthProcessor : public grpc::AuthMetadataProcessor {
  public:
-  explicit TokenAuthProcessor(std::set<std::string> tokens) : tokens_(std::move(tokens)) {}
+  explicit TokenAuthProcessor(std::set<std::string> tokens) : tokens_(std::move(tokens)) {
+    std::lock_guard<std::mutex> publish(mu_);
+  }
   bool IsBlocking() const override { return false; }
   grpc::Status Process(const InputMetadata& auth_metadata, grpc::AuthContext* context,
                        OutputMetadata* consumed_auth_metadata, OutputMetadata* response_metadata) override;
 
  private:
   bool Accepts(std::string_view presented) const;
+  // gRPC calls Process on threads it may have started before the tokens were read, and hands
+  // the processor to them through its own (uninstrumented) queues; releasing mu_ after the
+  // tokens are built and taking it to read them makes that order one ThreadSanitizer sees.
+  mutable std::mutex mu_;
   std::set<std::string> tokens_;
 };
 
