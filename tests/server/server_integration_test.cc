@@ -166,8 +166,9 @@ TEST(ServerIntegration, JpegFramesFollowTheExpressionAndRepeatForEqualInputs) {
     EXPECT_THAT(r.frames[i].payload(), HasSubstr("digitalsourcetype/algorithmicMedia"));
     EXPECT_THAT(r.frames[i].payload(), HasSubstr(id));
   }
-  EXPECT_EQ(r.frames[0].payload(), r.frames[2].payload()) << "same input, same bytes";
-  EXPECT_NE(r.frames[0].payload(), r.frames[1].payload());
+  // Compared as booleans: a failure names the frames, not 2 KB of JPEG bytes.
+  EXPECT_TRUE(r.frames[0].payload() == r.frames[2].payload()) << "same input, same bytes: frames 0 and 2 differ";
+  EXPECT_TRUE(r.frames[0].payload() != r.frames[1].payload()) << "frame 1 (a smile) equals frame 0";
   EXPECT_EQ(r.stats.frames_received(), 3u);
   EXPECT_EQ(r.stats.frames_sent(), 3u);
 }
@@ -389,7 +390,8 @@ TEST(ServerIntegration, ConcurrentStreamsAllComplete) {
     EXPECT_TRUE(r.status.ok()) << r.status.error_message();
     ASSERT_EQ(r.frames.size(), frames.size());
   }
-  EXPECT_EQ(results[0].frames.back().payload(), results[2].frames.back().payload());
+  EXPECT_TRUE(results[0].frames.back().payload() == results[2].frames.back().payload())
+      << "streams 0 and 2 (same identity, same frames) end in different bytes";
 }
 
 TEST(ServerIntegration, ClientCancelMidStreamLeavesTheServerServing) {
