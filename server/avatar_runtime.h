@@ -24,7 +24,7 @@
 
 namespace gaia {
 
-inline constexpr int kProceduralGeneratorVersion = 2;  // 2: issue 16 (drawn shape, new head)
+inline constexpr int kProceduralGeneratorVersion = 3;  // 2: issue 16 (drawn shape, new head); 3: wider draws, facial hair, Fitzpatrick skin, open smile
 inline constexpr int kNeuralGeneratorVersion = 1;
 
 class AvatarRuntime {

@@ -193,7 +193,7 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
       texel.tangent = surface.tangent[g];
       texel.occlusion = occlusion_[g];
       PaintedGaussian paint = painter.Paint(texel);
-      paint.albedo *= 1.0f + 0.12f * traits.age * traits.age * rest_crease[g];
+      paint.albedo *= 1.0f + 0.2f * traits.age * traits.age * rest_crease[g];
       WriteRaw(paint, texel, surface.spacing[g], activation_, out.maps.texel(b.texel[g]));
     }
   });

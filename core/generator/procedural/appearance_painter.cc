@@ -54,6 +54,7 @@ PaintedGaussian AppearancePainter::Paint(const TexelSample& texel) const {
   }
   PaintedGaussian out = PaintSurface(texel, q);
   if (texel.part == TexelPart::kSkin) PaintBrows(texel, q, out);
+  if (texel.part == TexelPart::kSkin || texel.part == TexelPart::kNeck) PaintBeard(texel, q, out);
   if (texel.part == TexelPart::kSkin || texel.part == TexelPart::kScalp || texel.part == TexelPart::kNeck || texel.part == TexelPart::kTorso) {
     PaintHair(texel, q, out);
   }
@@ -159,6 +160,51 @@ void AppearancePainter::PaintBrows(const TexelSample& texel, const Vec3f& q, Pai
   out.offset += texel.normal * (0.0007f * density);
 }
 
+// How much of the grown facial hair of the identity's beard style covers head-frame point q:
+// a moustache over the upper lip (down past the lip corners), a goatee on the chin below the
+// lower lip, a full beard over the jaw, chin, cheeks below the cheekbones and under the chin.
+float AppearancePainter::BeardCoverage(const TexelSample& texel, const Vec3f& q) const {
+  if (traits_.beard == BeardStyle::kNone || traits_.beard == BeardStyle::kStubble) return 0.0f;
+  const Vec3f mouth = anchors_.ToHead(anchors_.mouth);
+  const float half_width = anchors_.mouth_half_width / anchors_.unit;
+  const float nose_base = (anchors_.nose_base_y - anchors_.origin.y()) / anchors_.unit;
+  const float dx = std::abs(q.x() - mouth.x()) / half_width;
+  const float dy = q.y() - mouth.y();
+  const float front = SmoothStep(-0.1f, 0.3f, texel.normal.z());
+  // Moustache: from just above the lip line to below the nose, its ends drooping past the corners.
+  const float droop = 0.12f * SmoothStep(0.6f, 1.25f, dx);
+  const float moustache = SmoothStep(0.06f - droop, 0.1f - droop, dy) *
+                          (1.0f - SmoothStep(nose_base - mouth.y() - 0.07f, nose_base - mouth.y() - 0.02f, dy)) *
+                          (1.0f - SmoothStep(1.15f, 1.4f, dx)) * front;
+  const float goatee = SmoothStep(-0.1f, -0.16f, dy) * (1.0f - SmoothStep(0.9f, 1.2f, dx)) *
+                       (1.0f - SmoothStep(-0.95f, -1.15f, dy));
+  if (traits_.beard == BeardStyle::kMoustache) return moustache;
+  if (traits_.beard == BeardStyle::kGoatee) return std::max(moustache, goatee * front);
+  const Vec3f& p = texel.template_position;
+  const float azimuth = std::abs(std::atan2(p.x() - head_centre_.x(), p.z() - head_centre_.z()));
+  const float full = SmoothStep(-0.62f, -0.85f, q.y()) * (1.0f - SmoothStep(1.1f, 1.35f, azimuth)) *
+                     (1.0f - SmoothStep(-2.2f, -2.6f, q.y())) *
+                     std::max(SmoothStep(1.1f, 1.5f, dx), SmoothStep(-0.08f, -0.14f, dy));  // beside or below the mouth
+  return std::max({moustache, goatee, full});
+}
+
+void AppearancePainter::PaintBeard(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const {
+  float coverage = BeardCoverage(texel, q) * (1.0f - texel.lips_share);
+  if (coverage <= 0.02f) return;
+  const Vec3f& p = texel.template_position;
+  const float strands = noise_.At(Vec3f(p.x() * 900.0f, p.y() * 250.0f, p.z() * 900.0f));
+  coverage *= Clamp(0.8f + 0.4f * strands, 0.0f, 1.0f);
+  out.albedo = Lerp(out.albedo, traits_.hair * (0.75f + 0.4f * strands), 0.95f * coverage);
+  // Hairs hang down and a little forward; the grown hair stands off the skin.
+  const Vec3f down = TangentPart(Vec3f(0.0f, -1.0f, 0.25f), texel.normal);
+  out.offset += texel.normal * (traits_.beard_length * coverage) + down * (0.15f * traits_.beard_length * coverage);
+  if (coverage > 0.4f && down.norm() > 1e-6f) {
+    out.first_axis = down.normalized();
+    out.scale_factor = Vec3f(2.4f, 1.1f, 0.45f);
+  }
+  out.sheen = 0.3f;
+}
+
 float AppearancePainter::HairlineHeight(float azimuth, const Vec3f& p) const {
   const float recess = traits_.hair_style == HairStyle::kReceding ? 0.4f : 0.06f;
   const float hl = traits_.hairline;
@@ -175,6 +221,11 @@ void AppearancePainter::PaintHair(const TexelSample& texel, const Vec3f& q, Pain
   float coverage = SmoothStep(line - 0.04f, line + 0.04f, q.y());
   if (traits_.hair_style == HairStyle::kReceding) {
     coverage *= 0.15f + 0.85f * SmoothStep(0.7f, 1.1f, (p - crown_).norm() / anchors_.unit);  // thin crown
+  }
+  if (traits_.hair_style == HairStyle::kBald) {
+    // A fringe round the back and sides, below the temples' height: the top and front are bare.
+    coverage *= (1.0f - SmoothStep(0.35f, 0.6f, q.y() - 0.25f * SmoothStep(1.6f, 3.0f, azimuth))) *
+                SmoothStep(1.0f, 1.3f, azimuth);
   }
   if (coverage <= 0) return;
   // Flow: away from the crown, and away from the parting on the front of the head.

@@ -3,7 +3,8 @@
 // AppearancePainter: what the procedural identity looks like at one texel — albedo, opacity,
 // Gaussian size and orientation in the surface frame, a canonical position offset (hair
 // volume), and how much baked shading it takes. Features: skin tone with low-frequency
-// variation, redness on cheeks, nose and ears, pores, freckles, beard shadow, lips with a darker
+// variation, redness on cheeks, nose and ears, pores, freckles, beard shadow, grown facial hair
+// (moustache, goatee, full beard: hair Gaussians standing off the skin), lips with a darker
 // seam, eyebrows and lash lines, hair (colour, style, hairline, coverage, strands, volume through
 // offsets and elongated Gaussians along the hair flow), eyeballs (sclera, iris with radial
 // fibres, limbal ring, pupil, catchlight), teeth with gaps and gums, and the mouth cavity with
@@ -50,6 +51,8 @@ class AppearancePainter {
   float LashLine(const TexelSample& texel, int eye) const;
   void PaintBrows(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const;
   void PaintHair(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const;
+  float BeardCoverage(const TexelSample& texel, const Vec3f& q) const;
+  void PaintBeard(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const;
   PaintedGaussian PaintEyeball(const TexelSample& texel, int eye) const;
   PaintedGaussian PaintTeeth(const TexelSample& texel, const Vec3f& q) const;
   PaintedGaussian PaintMouth(const Vec3f& q) const;

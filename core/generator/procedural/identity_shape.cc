@@ -27,9 +27,20 @@ constexpr std::array<std::pair<int, float>, 10> kAgeCues = {{
     {kShapeUpperLipThickness, -0.8f}, {kShapeLowerLipThickness, -0.6f}, {kShapeTempleHollow, 1.0f},
     {kShapeEarSize, 0.8f}, {kShapeNoseSize, 0.5f}, {kShapeMouthCornerTilt, -0.6f}}};
 
-// Spread of the semantic components: a little wider than one unit, so the population covers
-// the range of faces the components were built for (±2.5 units is their plausible extreme).
-constexpr double kSemanticSigma = 1.25;
+// Spread of the semantic components: wider than one unit, so the population covers the range
+// of faces the components were built for (±2.5 units, where draws are clipped, is their
+// plausible extreme).
+constexpr double kSemanticSigma = 1.6;
+
+// The proportions a face recognizer keys on (face length and width, the jaw, nose, eyes, mouth
+// and lips) spread wider still, clipped at the same plausible extreme.
+constexpr std::array<int, 12> kProportions = {kShapeHeadWidth, kShapeFaceLength, kShapeJawWidth,
+                                              kShapeNoseWidth, kShapeNoseLength, kShapeEyeSize,
+                                              kShapeEyeSpacing, kShapeMouthWidth, kShapeLipFullness,
+                                              kShapeMidfaceLength, kShapeChinHeight, kShapeCheekbones};
+constexpr double kProportionGain = 1.25;
+
+constexpr double kMinChin = -0.5;
 
 float Clip(double v) { return static_cast<float>(std::clamp(v, -double{kMaxDrawnBeta}, double{kMaxDrawnBeta})); }
 
@@ -37,11 +48,14 @@ std::vector<float> SemanticShapePrior(const HeadModel& head, const IdentityTrait
   std::vector<double> beta(head.n_shape, 0.0);
   const int semantic = std::min<int>(head.n_shape, kProceduralNumSemanticShape);
   for (int k = 0; k < semantic; ++k) beta[k] = kSemanticSigma * rng.Normal();
+  for (int k : kProportions) if (k < semantic) beta[k] *= kProportionGain;
   // A relaxed resting mouth: the corners sit level or slightly up in most faces.
   if (kShapeMouthCornerTilt < semantic) beta[kShapeMouthCornerTilt] += 0.6;
   const double sex = 2.0 * traits.sex - 1.0;
   for (const auto& [k, w] : kSexCues) if (k < semantic) beta[k] += w * sex;
   for (const auto& [k, w] : kAgeCues) if (k < semantic) beta[k] += w * (traits.age - 0.4);
+  // A chin set further back than this bares the lower incisors through the lip–chin fold.
+  if (kShapeChin < semantic) beta[kShapeChin] = std::max(beta[kShapeChin], kMinChin);
   const int smooth_end = std::min(head.n_shape, kProceduralNumSemanticShape + 40);
   for (int k = semantic; k < smooth_end; ++k) beta[k] = 0.5 * rng.Normal();
   std::vector<float> out(head.n_shape);

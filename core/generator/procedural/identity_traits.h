@@ -12,7 +12,12 @@
 
 namespace gaia {
 
-enum class HairStyle : int { kBuzz = 0, kShort, kSidePart, kVolume, kReceding, kCount };
+// kBald keeps a fringe of hair round the back and sides below the crown (male-typical faces only,
+// as kReceding).
+enum class HairStyle : int { kBuzz = 0, kShort, kSidePart, kVolume, kReceding, kBald, kCount };
+
+// Facial hair of male-typical faces: clean-shaven, beard shadow only, or grown hair over it.
+enum class BeardStyle : int { kNone = 0, kStubble, kMoustache, kGoatee, kFull, kCount };
 
 struct IdentityTraits {
   uint64_t noise_seed = 0;
@@ -34,6 +39,8 @@ struct IdentityTraits {
   float brow_arch = 0.5f;
   float brow_tilt = 0.0f;                    // tail above (+) or below (−) the inner end, head units
   float brow_length = 0.95f;                 // where the tail ends (t of the brow line)
+  BeardStyle beard = BeardStyle::kNone;
+  float beard_length = 0.004f;               // model units the grown facial hair stands off the skin
   Vec3f iris = Vec3f(0.35f, 0.22f, 0.1f);
   Vec3f lips = Vec3f(0.7f, 0.38f, 0.38f);
 
