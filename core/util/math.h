@@ -4,6 +4,8 @@
 // storage order of FLAME's arrays (V×3 positions, 4×4 transforms written row by row).
 #pragma once
 
+#include <type_traits>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -28,12 +30,17 @@ using Points2f = Eigen::Matrix<float, Eigen::Dynamic, 2, Eigen::RowMajor>;
 using MatXfR = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;  // one degree in radians
 
 template <typename T>
 constexpr T Square(T x) { return x * x; }
 
 template <typename T>
 constexpr T Clamp(T x, T lo, T hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+// a + (b − a)·t, evaluated to a's type (Eigen vectors included).
+template <typename T, typename S>
+T Lerp(const T& a, const std::type_identity_t<T>& b, S t) { return a + (b - a) * t; }
 
 // Hermite smoothstep on [e0, e1].
 template <typename T>

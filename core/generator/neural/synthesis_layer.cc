@@ -12,7 +12,7 @@
 namespace gaia {
 namespace {
 
-float Clamp(float v, const std::optional<float>& c) { return c ? std::clamp(v, -*c, *c) : v; }
+float ConvClamp(float v, const std::optional<float>& c) { return c ? std::clamp(v, -*c, *c) : v; }
 
 absl::Status CheckResampleFilter(const Safetensors& st, const std::string& prefix) {
   const std::string name = prefix + ".resample_filter";
@@ -159,7 +159,7 @@ void ToRgbLayer::Forward(const float* w, const float* x, int n, ModulatedLayerSt
       }
       float* dst = out + static_cast<size_t>(p) * channels_;
       for (int o = 0; o < channels_; ++o) {
-        const float v = Clamp(acc[o] + bias_[o], conv_clamp_);
+        const float v = ConvClamp(acc[o] + bias_[o], conv_clamp_);
         dst[o] = accumulate ? dst[o] + v : v;
       }
     }

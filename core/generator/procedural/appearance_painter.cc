@@ -7,7 +7,6 @@
 namespace gaia {
 namespace {
 
-Vec3f Lerp(const Vec3f& a, const Vec3f& b, float t) { return a + (b - a) * t; }
 
 float Blob(float dx, float dy, float radius_sq) { return std::exp(-(dx * dx + dy * dy) / radius_sq); }
 

@@ -8,7 +8,6 @@
 namespace gaia {
 namespace {
 
-Vec3f Lerp(const Vec3f& a, const Vec3f& b, float t) { return a + (b - a) * t; }
 
 template <size_t N>
 Vec3f Pick(SplitMix64& rng, const std::array<Vec3f, N>& palette) {

@@ -16,7 +16,6 @@
 namespace gaia::procedural {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 constexpr double kHairLift = 0.008;          // cap above the scalp
 constexpr double kWideY = 0.040;             // the cap becomes the curtain here
 constexpr double kFringeY = 0.062;           // lowest cap row in front

@@ -15,7 +15,6 @@
 namespace gaia::procedural {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 constexpr double kFaceHalfAngle = 60.0 * kDeg;
 constexpr double kLidTuck = 0.0008;  // folded lid skin tucks this far behind the margin
 
