@@ -42,6 +42,7 @@ void BM_GaussianEncode(benchmark::State& state) {
   const std::shared_ptr<const Identity> identity = *model.NewIdentity(spec, &pool);
   const std::unique_ptr<Avatar> avatar = model.NewAvatar(identity, &pool);
   const std::vector<int>& dynamic = model.rig().expression_gaussians;
+  const GaussianQuantizedLayout layout{model.rig().bindings->resolution, model.rig().bindings->texel, dynamic};
   std::vector<GaussianCloud> frames;
   for (int i = 0; i < kFrames; ++i) frames.push_back(avatar->Animate(Frame(i)));
   GaussianQuantizedEncoder quantized;
@@ -51,7 +52,7 @@ void BM_GaussianEncode(benchmark::State& state) {
   for (auto _ : state) {
     const GaussianCloud& cloud = frames[n % kFrames];
     if (format == 2) {
-      quantized.Encode(cloud, identity->lifted.rotations, dynamic, n, out);
+      quantized.Encode(cloud, identity->lifted.rotations, layout, n, out);
     } else {
       EncodeGaussianDynamic(cloud, dynamic, n, format == 0 ? GaussianDType::kF32 : GaussianDType::kF16, out);
     }

@@ -1,6 +1,7 @@
 // The decoders of raw Gaussian buffers (core/encode): every input as a static part of
 // GAUSSIANS_F32/F16 and of GAUSSIANS_Q, and as a frame of each applied to a fixed static part
-// of N = 8 Gaussians with D = 3 dynamic (fuzz/make_corpus.py writes frames of that shape).
+// of N = 8 Gaussians with D = 3 dynamic (fuzz/make_corpus.py writes frames of that shape),
+// GAUSSIANS_Q's on a 4 × 4 grid.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -13,6 +14,8 @@ namespace {
 
 constexpr int kN = 8;
 const std::vector<int> kDynamic = {1, 4, 6};
+// GAUSSIANS_Q's layout: the 8 Gaussians on a 4 × 4 grid, some with a Gaussian above.
+const std::vector<int> kTexel = {0, 1, 2, 4, 5, 6, 8, 9};
 
 gaia::GaussianCloud FixedCanonical() {
   gaia::GaussianCloud c(kN, 1);
@@ -33,7 +36,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::ExpectOkOrExplained(DecodeGaussianQuantizedStatic(bytes));
   GaussianCloud cloud = FixedCanonical();
   fuzz::ExpectOkOrExplained(ApplyGaussianDynamic(bytes, kDynamic, cloud));
-  static const std::string static_part = EncodeGaussianQuantizedStatic(FixedCanonical(), kDynamic);
+  static const std::string static_part = EncodeGaussianQuantizedStatic(FixedCanonical(), {4, kTexel, kDynamic});
   absl::StatusOr<GaussianQuantizedStatic> part = DecodeGaussianQuantizedStatic(static_part);
   if (!part.ok()) std::abort();
   GaussianCloud decoded;

@@ -97,16 +97,17 @@ def gaussians_dynamic(n, d, dtype):  # GAIAGD01 version 2
     return b"GAIAGD01" + struct.pack("<4IQ", 2, dtype, n, d, 5) + struct.pack("<%d%s" % (len(values), fmt), *values)
 
 
-def gaussians_q_static(n, d):  # GAIAQS01
-    return (b"GAIAQS01" + struct.pack("<4I", 1, n, 1, len(d)) +
+def gaussians_q_static(n, d, resolution, texel):  # GAIAQS01 version 2
+    return (b"GAIAQS01" + struct.pack("<5I", 2, n, 1, len(d), resolution) +
             struct.pack("<%df" % (n * 20), *([1, 0, 0, 0] * n + [0.01] * 3 * n + [0.5] * n + [0.1] * 12 * n)) +
-            struct.pack("<%dI" % len(d), *d))
+            struct.pack("<%dI" % len(d), *d) + struct.pack("<%dI" % n, *texel))
 
 
-def gaussians_q_frame(n, d):  # GAIAQD01: 16-bit positions, smallest-three rotations, 8-bit channels
-    body = bytes(range(6 * n)) + struct.pack("<%dI" % n, *([1 << 30] * n)) + bytes(7 * i % 256 for i in range(16 * d))
+def gaussians_q_frame(n, d):  # GAIAQD01 version 2: predicted 16-bit positions, smallest three, 8-bit channels
+    body = (bytes(range(6 * n)) + bytes(i % 4 for i in range(n)) + bytes(5 * i % 256 for i in range(6 * n)) +
+            bytes(7 * i % 256 for i in range(16 * d)))
     ranges = [math.log(0.005)] * 3 + [0.1] + [-1] * 12 + [math.log(0.02)] * 3 + [0.9] + [1] * 12
-    return (b"GAIAQD01" + struct.pack("<3IQ", 1, n, d, 9) + struct.pack("<6f", -0.1, -0.1, -0.1, 0.1, 0.1, 0.1) +
+    return (b"GAIAQD01" + struct.pack("<3IQ", 2, n, d, 9) + struct.pack("<6f", -0.1, -0.1, -0.1, 0.1, 0.1, 0.1) +
             struct.pack("<32f", *ranges) + struct.pack("<I", len(body)) + zstd(body))
 
 
@@ -160,7 +161,7 @@ def seeds():
     # N = 8, D = 3: the fixed static part of fuzz/gaussian_buffers_fuzz.cc.
     yield "gaussian_buffers", "f32_static", gaussians_static(8, [1, 4, 6], 1)
     yield "gaussian_buffers", "f16_dynamic", gaussians_dynamic(8, 3, 2)
-    yield "gaussian_buffers", "q_static", gaussians_q_static(8, [1, 4, 6])
+    yield "gaussian_buffers", "q_static", gaussians_q_static(8, [1, 4, 6], 4, [0, 1, 2, 4, 5, 6, 8, 9])
     yield "gaussian_buffers", "q_frame", gaussians_q_frame(8, 3)
     for name, (kind, message, text) in REQUESTS.items():
         yield "request", name, bytes([kind]) + encode(message, text)

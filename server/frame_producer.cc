@@ -17,6 +17,12 @@ void SetAvatarTimings(const AvatarTimings& t, v1::StageTimings& out) {
   out.set_skin_ms(t.skin_ms);
 }
 
+// GAUSSIANS_Q's prediction neighbourhood: the Gaussians' texels on the rig's sample grid.
+GaussianQuantizedLayout QuantizedLayout(const StreamSession& s) {
+  const AvatarRig& rig = s.avatar->rig();
+  return {rig.bindings->resolution, rig.bindings->texel, rig.expression_gaussians};
+}
+
 }  // namespace
 
 GaussianDType DTypeOf(v1::OutputFormat format) {
@@ -33,7 +39,7 @@ absl::Status ProduceFrame(Executor& executor, StreamSession& s, const FlameParam
     const auto start = Clock::now();
     const std::vector<int>& dynamic = s.avatar->rig().expression_gaussians;
     if (s.output.format == v1::GAUSSIANS_Q) {
-      s.quantized.Encode(cloud, s.avatar->identity().lifted.rotations, dynamic, frame.sequence(), payload);
+      s.quantized.Encode(cloud, s.avatar->identity().lifted.rotations, QuantizedLayout(s), frame.sequence(), payload);
     } else {
       EncodeGaussianDynamic(cloud, dynamic, frame.sequence(), DTypeOf(s.output.format), payload);
     }
@@ -70,7 +76,7 @@ std::string StaticGaussianPayload(StreamSession& s) {
   canonical.opacities = lifted.opacities;
   canonical.sh = lifted.sh;
   const std::vector<int>& dynamic = s.avatar->rig().expression_gaussians;
-  if (s.output.format == v1::GAUSSIANS_Q) return EncodeGaussianQuantizedStatic(canonical, dynamic);
+  if (s.output.format == v1::GAUSSIANS_Q) return EncodeGaussianQuantizedStatic(canonical, QuantizedLayout(s));
   return EncodeGaussianStatic(canonical, dynamic, DTypeOf(s.output.format));
 }
 

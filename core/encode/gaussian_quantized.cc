@@ -3,12 +3,14 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 
 #include <Eigen/Geometry>
 
 #include "absl/strings/str_format.h"
+#include "core/encode/texel_prediction.h"
 #include "core/render/sh_rotation.h"
 
 namespace gaia {
@@ -16,7 +18,7 @@ namespace {
 
 constexpr char kStaticMagic[8] = {'G', 'A', 'I', 'A', 'Q', 'S', '0', '1'};
 constexpr char kFrameMagic[8] = {'G', 'A', 'I', 'A', 'Q', 'D', '0', '1'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;
 constexpr int kShDegree = 1;
 constexpr int kShFloats = 12;
 // The dynamic Gaussians' 8-bit channels: log s (3), opacity, SH (12).
@@ -31,13 +33,19 @@ void Put(std::string& out, T v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 
-size_t BodyBytes(size_t n, size_t d) { return 6 * n + 4 * n + kChannels * d; }
+// Positions 3 × 2 planes, the largest component's index, the other three 3 × 2 planes, the
+// dynamic channels one plane each.
+size_t BodyBytes(size_t n, size_t d) { return 6 * n + n + 6 * n + kChannels * d; }
+constexpr size_t kStaticHeader = 28;
+size_t StaticBytes(size_t n, size_t d) { return kStaticHeader + (4 + 3 + 1 + kShFloats) * 4 * n + 4 * d + 4 * n; }
 
-// x in [lo, hi] to 0..levels (0 where the range is empty).
-uint32_t Quantize(float x, float lo, float hi, uint32_t levels) {
-  if (!(hi > lo)) return 0;
-  const float t = (x - lo) / (hi - lo) * static_cast<float>(levels);
-  return static_cast<uint32_t>(std::clamp(std::lround(t), 0L, static_cast<long>(levels)));
+// x in [lo, hi] to 0..levels: round((x − lo)·(levels / (hi − lo))), 0 where the range is empty
+// (scale 0). Branch-free, so the loops over Gaussians vectorize.
+float QuantizeScale(float lo, float hi, uint32_t levels) {
+  return hi > lo ? static_cast<float>(levels) / (hi - lo) : 0.0f;
+}
+uint32_t Quantize(float x, float lo, float scale, float levels) {
+  return static_cast<uint32_t>(std::min(levels, std::max(0.0f, (x - lo) * scale)) + 0.5f);  // NaN → 0
 }
 float Dequantize(uint32_t q, float lo, float hi, uint32_t levels) {
   return hi > lo ? lo + static_cast<float>(q) * ((hi - lo) / static_cast<float>(levels)) : lo;
@@ -51,11 +59,12 @@ uint32_t PackRotation(const float* q) {
     if (std::abs(q[i]) > std::abs(q[largest])) largest = i;
   }
   const float sign = q[largest] < 0 ? -1.0f : 1.0f;
+  const float scale = QuantizeScale(-kInvSqrt2, kInvSqrt2, kRotationMax);
   uint32_t packed = static_cast<uint32_t>(largest) << 30;
   int shift = 20;
   for (int i = 0; i < 4; ++i) {
     if (i == largest) continue;
-    packed |= Quantize(sign * q[i], -kInvSqrt2, kInvSqrt2, kRotationMax) << shift;
+    packed |= Quantize(sign * q[i], -kInvSqrt2, scale, kRotationMax) << shift;
     shift -= 10;
   }
   return packed;
@@ -92,25 +101,33 @@ void DynamicChannels(const GaussianCloud& frame, const float* q_t, int g, float*
   RotateShBand1(SkinningRotation(frame.rotations.data() + 4 * g, q_t).transpose(), sh, canonical);
 }
 
-// Delta coding along the Gaussian order, modulo the word size.
-template <typename T>
-void PutPlanes(const T* values, size_t n, uint8_t* out) {
-  T previous = 0;
+// A u16 array as two byte planes (least significant first), and back.
+void PutPlanes(std::span<const uint16_t> z, uint8_t* out) {
+  const size_t n = z.size();
   for (size_t i = 0; i < n; ++i) {
-    const T delta = static_cast<T>(values[i] - previous);
-    previous = values[i];
-    for (size_t b = 0; b < sizeof(T); ++b) out[b * n + i] = static_cast<uint8_t>(delta >> (8 * b));
+    out[i] = static_cast<uint8_t>(z[i]);
+    out[n + i] = static_cast<uint8_t>(z[i] >> 8);
   }
 }
-template <typename T>
-void GetPlanes(const uint8_t* in, size_t n, T* values) {
-  T previous = 0;
-  for (size_t i = 0; i < n; ++i) {
-    T delta = 0;
-    for (size_t b = 0; b < sizeof(T); ++b) delta = static_cast<T>(delta | (static_cast<T>(in[b * n + i]) << (8 * b)));
-    previous = static_cast<T>(previous + delta);
-    values[i] = previous;
+void GetPlanes(const uint8_t* in, std::span<uint16_t> z) {
+  const size_t n = z.size();
+  for (size_t i = 0; i < n; ++i) z[i] = static_cast<uint16_t>(in[i] | (in[n + i] << 8));
+}
+
+// The rotations' prediction: the item above counts only where its largest component is the same.
+void RotationAbove(std::span<const int> above, std::span<const uint8_t> largest, std::vector<int>& out) {
+  out.resize(above.size());
+  for (size_t k = 0; k < above.size(); ++k) {
+    const int u = above[k];
+    out[k] = u >= 0 && largest[static_cast<size_t>(u)] == largest[k] ? u : -1;
   }
+}
+
+// The dynamic Gaussians' texels (for their own prediction table).
+std::vector<int> DynamicTexels(std::span<const int> texel, std::span<const int> dynamic_index) {
+  std::vector<int> t(dynamic_index.size());
+  for (size_t i = 0; i < t.size(); ++i) t[i] = texel[static_cast<size_t>(dynamic_index[i])];
+  return t;
 }
 
 class Reader {
@@ -163,26 +180,46 @@ ZSTD_CCtx* NewCompressor() {
 
 }  // namespace
 
-std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const std::vector<int>& dynamic_index) {
+std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const GaussianQuantizedLayout& layout) {
   std::string out(kStaticMagic, 8);
   Put(out, kVersion);
   Put(out, static_cast<uint32_t>(canonical.size()));
   Put(out, static_cast<uint32_t>(canonical.sh_degree));
-  Put(out, static_cast<uint32_t>(dynamic_index.size()));
+  Put(out, static_cast<uint32_t>(layout.dynamic_index.size()));
+  Put(out, static_cast<uint32_t>(layout.resolution));
   for (const std::vector<float>* v : {&canonical.rotations, &canonical.scales, &canonical.opacities, &canonical.sh}) {
     out.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(float));
   }
-  for (int g : dynamic_index) Put(out, static_cast<uint32_t>(g));
+  for (int g : layout.dynamic_index) Put(out, static_cast<uint32_t>(g));
+  for (int t : layout.texel) Put(out, static_cast<uint32_t>(t));
   return out;
 }
 
 struct GaussianQuantizedEncoder::Context {
   ZSTD_CCtx* cctx = NewCompressor();
-  std::vector<uint16_t> positions;  // one axis
+  // The layout the prediction tables were built for.
+  int resolution = -1;
+  std::vector<int> texel, dynamic_index, above, dynamic_above;
+  std::vector<int> rotation_above;
+  std::vector<uint16_t> values, residuals;  // one u16 field
   std::vector<uint32_t> rotations;
-  std::vector<float> channels;      // [kChannels, D]
-  std::vector<uint8_t> codes;       // one channel
+  std::vector<uint8_t> largest;
+  std::vector<float> channels;              // [kChannels, D]
+  std::vector<uint8_t> codes, code_residuals;  // one channel
+  std::vector<uint8_t> packed;                 // the zstd frame
   ~Context() { ZSTD_freeCCtx(cctx); }
+
+  void Prepare(const GaussianQuantizedLayout& layout) {
+    if (layout.resolution == resolution && std::ranges::equal(layout.texel, texel) &&
+        std::ranges::equal(layout.dynamic_index, dynamic_index)) {
+      return;
+    }
+    resolution = layout.resolution;
+    texel.assign(layout.texel.begin(), layout.texel.end());
+    dynamic_index.assign(layout.dynamic_index.begin(), layout.dynamic_index.end());
+    above = ItemsAbove(texel, resolution);
+    dynamic_above = ItemsAbove(DynamicTexels(texel, dynamic_index), resolution);
+  }
 };
 
 GaussianQuantizedEncoder::GaussianQuantizedEncoder() : context_(std::make_unique<Context>()) {}
@@ -191,16 +228,19 @@ GaussianQuantizedEncoder::GaussianQuantizedEncoder(GaussianQuantizedEncoder&&) n
 GaussianQuantizedEncoder& GaussianQuantizedEncoder::operator=(GaussianQuantizedEncoder&&) noexcept = default;
 
 void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const std::vector<float>& canonical_rotations,
-                                      const std::vector<int>& dynamic_index, uint64_t sequence, std::string& out) {
+                                      const GaussianQuantizedLayout& layout, uint64_t sequence, std::string& out) {
   Context& c = *context_;
+  c.Prepare(layout);
   const size_t n = static_cast<size_t>(frame.size());
-  const size_t d = dynamic_index.size();
+  const size_t d = c.dynamic_index.size();
   float box_min[3] = {0, 0, 0}, box_max[3] = {0, 0, 0};
-  for (int a = 0; a < 3 && n > 0; ++a) {
-    box_min[a] = box_max[a] = frame.positions[a];
+  if (n > 0) {
+    for (int a = 0; a < 3; ++a) box_min[a] = box_max[a] = frame.positions[a];
     for (size_t g = 0; g < n; ++g) {
-      box_min[a] = std::min(box_min[a], frame.positions[3 * g + a]);
-      box_max[a] = std::max(box_max[a], frame.positions[3 * g + a]);
+      for (int a = 0; a < 3; ++a) {
+        box_min[a] = std::min(box_min[a], frame.positions[3 * g + a]);
+        box_max[a] = std::max(box_max[a], frame.positions[3 * g + a]);
+      }
     }
   }
   c.channels.resize(kChannels * d);
@@ -209,7 +249,7 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const std::vec
   std::fill(lo, lo + kChannels, 0.0f);
   std::fill(hi, hi + kChannels, 0.0f);
   for (size_t i = 0; i < d; ++i) {
-    const int g = dynamic_index[i];
+    const int g = c.dynamic_index[i];
     DynamicChannels(frame, canonical_rotations.data() + 4 * static_cast<size_t>(g), g, v);
     for (int k = 0; k < kChannels; ++k) {
       c.channels[k * d + i] = v[k];
@@ -219,22 +259,39 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const std::vec
   }
   body_.resize(BodyBytes(n, d));
   uint8_t* body = body_.data();
-  c.positions.resize(n);
+  c.values.resize(n);
+  c.residuals.resize(n);
   for (int a = 0; a < 3; ++a) {
-    for (size_t g = 0; g < n; ++g) {
-      c.positions[g] = static_cast<uint16_t>(Quantize(frame.positions[3 * g + a], box_min[a], box_max[a], 65535));
-    }
-    PutPlanes(c.positions.data(), n, body);
+    const float scale = QuantizeScale(box_min[a], box_max[a], 65535);
+    const float* p = frame.positions.data() + a;
+    for (size_t g = 0; g < n; ++g) c.values[g] = static_cast<uint16_t>(Quantize(p[3 * g], box_min[a], scale, 65535));
+    PredictResiduals(c.values, c.above, 16, c.residuals);
+    PutPlanes(c.residuals, body);
     body += 2 * n;
   }
   c.rotations.resize(n);
-  for (size_t g = 0; g < n; ++g) c.rotations[g] = PackRotation(frame.rotations.data() + 4 * g);
-  PutPlanes(c.rotations.data(), n, body);
-  body += 4 * n;
+  c.largest.resize(n);
+  for (size_t g = 0; g < n; ++g) {
+    c.rotations[g] = PackRotation(frame.rotations.data() + 4 * g);
+    c.largest[g] = static_cast<uint8_t>(c.rotations[g] >> 30);
+  }
+  std::copy(c.largest.begin(), c.largest.end(), body);
+  body += n;
+  RotationAbove(c.above, c.largest, c.rotation_above);
+  for (int shift = 20; shift >= 0; shift -= 10) {
+    for (size_t g = 0; g < n; ++g) c.values[g] = static_cast<uint16_t>((c.rotations[g] >> shift) & kRotationMax);
+    PredictResiduals(c.values, c.rotation_above, kRotationBits, c.residuals);
+    PutPlanes(c.residuals, body);
+    body += 2 * n;
+  }
   c.codes.resize(d);
+  c.code_residuals.resize(d);
   for (int k = 0; k < kChannels; ++k) {
-    for (size_t i = 0; i < d; ++i) c.codes[i] = static_cast<uint8_t>(Quantize(c.channels[k * d + i], lo[k], hi[k], 255));
-    PutPlanes(c.codes.data(), d, body);
+    const float scale = QuantizeScale(lo[k], hi[k], 255);
+    const float* channel = c.channels.data() + k * d;
+    for (size_t i = 0; i < d; ++i) c.codes[i] = static_cast<uint8_t>(Quantize(channel[i], lo[k], scale, 255));
+    PredictResiduals(c.codes, c.dynamic_above, c.code_residuals);
+    std::copy(c.code_residuals.begin(), c.code_residuals.end(), body);
     body += d;
   }
 
@@ -248,20 +305,33 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const std::vec
   for (float b : lo) Put(out, b);
   for (float b : hi) Put(out, b);
   Put(out, static_cast<uint32_t>(body_.size()));
-  const size_t header = out.size();
-  out.resize(header + ZSTD_compressBound(body_.size()));
-  const size_t packed = ZSTD_compress2(c.cctx, out.data() + header, out.size() - header, body_.data(), body_.size());
-  out.resize(header + (ZSTD_isError(packed) ? 0 : packed));
+  // Into a buffer that keeps its size (a string would zero the bound on every frame).
+  c.packed.resize(std::max(c.packed.size(), ZSTD_compressBound(body_.size())));
+  const size_t packed = ZSTD_compress2(c.cctx, c.packed.data(), c.packed.size(), body_.data(), body_.size());
+  if (!ZSTD_isError(packed)) out.append(reinterpret_cast<const char*>(c.packed.data()), packed);
 }
+
+namespace {
+
+// Strictly increasing and below `limit`.
+bool Increasing(const std::vector<int>& v, int64_t limit) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (v[i] < 0 || v[i] >= limit || (i > 0 && v[i] <= v[i - 1])) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::string_view bytes) {
   Reader r(bytes);
-  uint32_t version, n, degree, d;
+  uint32_t version, n, degree, d, resolution;
   if (!r.Magic(kStaticMagic)) return Bad("static", "magic is not GAIAQS01");
-  if (!r.Get(version) || !r.Get(n) || !r.Get(degree) || !r.Get(d)) return Bad("static", "truncated header");
+  if (!r.Get(version)) return Bad("static", "truncated header");
   if (version != kVersion) return Bad("static", absl::StrFormat("version %d, expected %d", version, kVersion));
+  if (!r.Get(n) || !r.Get(degree) || !r.Get(d) || !r.Get(resolution)) return Bad("static", "truncated header");
   if (degree != kShDegree) return Bad("static", absl::StrFormat("sh_degree %d, expected %d", degree, kShDegree));
-  const double need = (4.0 + 3 + 1 + kShFloats) * 4 * n + 4.0 * d;
+  const double need = static_cast<double>(StaticBytes(n, d)) - kStaticHeader;
   if (need != static_cast<double>(r.Rest().size())) {
     return Bad("static", absl::StrFormat("%d Gaussians and %d dynamic take %.0f bytes, not %d", n, d, need,
                                          r.Rest().size()));
@@ -278,13 +348,24 @@ absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::strin
       return Bad("static", absl::StrFormat("rotations[%d] is not a unit quaternion", g));
     }
   }
-  part.dynamic_index.resize(d);
-  for (uint32_t i = 0; i < d; ++i) {
-    uint32_t g = 0;
-    r.Get(g);
-    if (g >= n) return Bad("static", absl::StrFormat("dynamic_index[%d] = %d ≥ N = %d", i, g, n));
-    part.dynamic_index[i] = static_cast<int>(g);
+  for (std::vector<int>* v : {&part.dynamic_index, &part.texel}) {
+    v->resize(v == &part.texel ? n : d);
+    for (int& x : *v) {
+      uint32_t u = 0;
+      r.Get(u);
+      x = static_cast<int>(std::min<uint32_t>(u, INT32_MAX));
+    }
   }
+  if (!Increasing(part.dynamic_index, n)) {
+    return Bad("static", absl::StrFormat("dynamic_index is not increasing below N = %d", n));
+  }
+  const int64_t texels = static_cast<int64_t>(resolution) * resolution;
+  if (!Increasing(part.texel, texels)) {
+    return Bad("static", absl::StrFormat("texel is not increasing below T² = %d (T = %d)", texels, resolution));
+  }
+  part.resolution = static_cast<int>(resolution);
+  part.above = ItemsAbove(part.texel, part.resolution);
+  part.dynamic_above = ItemsAbove(DynamicTexels(part.texel, part.dynamic_index), part.resolution);
   return part;
 }
 
@@ -295,11 +376,12 @@ absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, Gaussian
   uint64_t sequence;
   float box[6], lo[kChannels], hi[kChannels];
   if (!r.Magic(kFrameMagic)) return Bad("frame", "magic is not GAIAQD01");
-  if (!r.Get(version) || !r.Get(n) || !r.Get(d) || !r.Get(sequence) || !r.GetFloats(box, 6) ||
-      !r.GetFloats(lo, kChannels) || !r.GetFloats(hi, kChannels) || !r.Get(body_size)) {
+  if (!r.Get(version)) return Bad("frame", "truncated header");
+  if (version != kVersion) return Bad("frame", absl::StrFormat("version %d, expected %d", version, kVersion));
+  if (!r.Get(n) || !r.Get(d) || !r.Get(sequence) || !r.GetFloats(box, 6) || !r.GetFloats(lo, kChannels) ||
+      !r.GetFloats(hi, kChannels) || !r.Get(body_size)) {
     return Bad("frame", "truncated header");
   }
-  if (version != kVersion) return Bad("frame", absl::StrFormat("version %d, expected %d", version, kVersion));
   const size_t expected_n = static_cast<size_t>(part.canonical.size());
   if (n != expected_n || d != part.dynamic_index.size()) {
     return Bad("frame", absl::StrFormat("N = %d, D = %d do not match the static part (%d, %d)", n, d, expected_n,
@@ -328,20 +410,33 @@ absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, Gaussian
   }
   cloud.Resize(static_cast<int>(n), kShDegree);
   const uint8_t* in = body.data();
-  std::vector<uint16_t> axis(n);
+  std::vector<uint16_t> residuals(n), values(n);
   for (int a = 0; a < 3; ++a) {
-    GetPlanes(in, n, axis.data());
+    GetPlanes(in, residuals);
     in += 2 * n;
-    for (size_t g = 0; g < n; ++g) cloud.positions[3 * g + a] = Dequantize(axis[g], box[a], box[3 + a], 65535);
+    ReconstructFromResiduals(residuals, part.above, 16, values);
+    for (size_t g = 0; g < n; ++g) cloud.positions[3 * g + a] = Dequantize(values[g], box[a], box[3 + a], 65535);
   }
+  const std::span<const uint8_t> largest(in, n);
+  in += n;
+  for (size_t g = 0; g < n; ++g) {
+    if (largest[g] > 3) return Bad("frame", absl::StrFormat("rotation %d: largest component index %d > 3", g, largest[g]));
+  }
+  std::vector<int> rotation_above;
+  RotationAbove(part.above, largest, rotation_above);
   std::vector<uint32_t> rotations(n);
-  GetPlanes(in, n, rotations.data());
-  in += 4 * n;
+  for (size_t g = 0; g < n; ++g) rotations[g] = static_cast<uint32_t>(largest[g]) << 30;
+  for (int shift = 20; shift >= 0; shift -= 10) {
+    GetPlanes(in, residuals);
+    in += 2 * n;
+    ReconstructFromResiduals(residuals, rotation_above, kRotationBits, values);
+    for (size_t g = 0; g < n; ++g) rotations[g] |= static_cast<uint32_t>(values[g]) << shift;
+  }
   for (size_t g = 0; g < n; ++g) UnpackRotation(rotations[g], cloud.rotations.data() + 4 * g);
   GaussianCloud& c = part.canonical;
   std::vector<uint8_t> codes(d);
   for (int k = 0; k < kChannels; ++k) {
-    GetPlanes(in, d, codes.data());
+    ReconstructFromResiduals(std::span<const uint8_t>(in, d), part.dynamic_above, codes);
     in += d;
     for (size_t i = 0; i < d; ++i) {
       const float v = Dequantize(codes[i], lo[k], hi[k], 255);

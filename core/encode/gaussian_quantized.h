@@ -10,19 +10,22 @@
 //   dynamic     log scale, opacity and canonical SH of the D dynamic Gaussians, 8 bits each
 //               with a per-frame [lo, hi] per channel
 //
-// each array delta-coded along the Gaussian order and split into byte planes, then zstd. The
-// decoder turns SH band 1 of every Gaussian by its skinning rotation R = q ⊗ q_T⁻¹ (the rotation
-// the server's image path applies), so the decoded cloud renders as the server's image.
+// each integer field predicted from its neighbours on the UV grid (texel_prediction.h: the
+// Gaussian above and the previous one), its zigzagged residuals split into byte planes, then
+// zstd. The decoder turns SH band 1 of every Gaussian by its skinning rotation R = q ⊗ q_T⁻¹ (the
+// rotation the server's image path applies), so the decoded cloud renders as the server's image.
 //
+//   GaussianQuantizedLayout layout{T, bindings.texel, rig.expression_gaussians};
 //   GaussianQuantizedEncoder encoder;
-//   std::string s = EncodeGaussianQuantizedStatic(canonical, dynamic_index);   // once
-//   encoder.Encode(frame_cloud, canonical.rotations, dynamic_index, sequence, payload);
+//   std::string s = EncodeGaussianQuantizedStatic(canonical, layout);   // once
+//   encoder.Encode(frame_cloud, canonical.rotations, layout, sequence, payload);
 //   ASSIGN_OR_RETURN(GaussianQuantizedStatic part, DecodeGaussianQuantizedStatic(s));
 //   ASSIGN_OR_RETURN(uint64_t seq, ApplyGaussianQuantized(payload, part, cloud));
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,9 +35,17 @@
 
 namespace gaia {
 
+// Where the N Gaussians sit on the T×T UV grid (UvBindings::texel) and which D of them are
+// dynamic: the neighbourhood a frame's fields are predicted over. Both lists increasing.
+struct GaussianQuantizedLayout {
+  int resolution = 0;                  // T
+  std::span<const int> texel;          // [N] i·T + j
+  std::span<const int> dynamic_index;  // [D] Gaussian indices
+};
+
 // `canonical`: the identity's Gaussians before skinning (rotations q_T, SH unrotated; positions
 // unused). SH degree 1.
-std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const std::vector<int>& dynamic_index);
+std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const GaussianQuantizedLayout& layout);
 
 // Reused across a stream's frames (its buffers and zstd context), so a steady stream allocates
 // nothing per frame.
@@ -45,9 +56,10 @@ class GaussianQuantizedEncoder {
   GaussianQuantizedEncoder(GaussianQuantizedEncoder&&) noexcept;
   GaussianQuantizedEncoder& operator=(GaussianQuantizedEncoder&&) noexcept;
 
-  // `frame`: the posed cloud (SH band 1 turned); `canonical_rotations` [N, 4] q_T.
+  // `frame`: the posed cloud (SH band 1 turned); `canonical_rotations` [N, 4] q_T. The layout's
+  // prediction tables are built on the first frame and again only when the layout changes.
   void Encode(const GaussianCloud& frame, const std::vector<float>& canonical_rotations,
-              const std::vector<int>& dynamic_index, uint64_t sequence, std::string& out);
+              const GaussianQuantizedLayout& layout, uint64_t sequence, std::string& out);
 
  private:
   struct Context;
@@ -55,10 +67,14 @@ class GaussianQuantizedEncoder {
   std::vector<uint8_t> body_;
 };
 
-// A decoded static part: the canonical cloud (positions zero) and the dynamic index.
+// A decoded static part: the canonical cloud (positions zero), the layout and its prediction
+// tables (texel_prediction.h: ItemsAbove over all Gaussians and over the dynamic ones).
 struct GaussianQuantizedStatic {
   GaussianCloud canonical;
-  std::vector<int> dynamic_index;
+  int resolution = 0;
+  std::vector<int> texel, dynamic_index;
+  std::vector<int> above, dynamic_above;
+  GaussianQuantizedLayout layout() const { return {resolution, texel, dynamic_index}; }
 };
 absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::string_view bytes);
 

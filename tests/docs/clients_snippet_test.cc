@@ -53,8 +53,14 @@ TEST(ClientsSnippet, PythonGaussiansQDecoderMatchesTheCppDecoder) {
   }
   GaussianQuantizedEncoder encoder;
   std::string payload;
-  encoder.Encode(frame, canonical.rotations, dynamic, 314, payload);
-  const std::string static_bytes = EncodeGaussianQuantizedStatic(canonical, dynamic);
+  // The Gaussians on a 32 × 32 grid with gaps: rows, columns and runs of every kind of neighbour.
+  std::vector<int> texel;
+  for (int t = 0; static_cast<int>(texel.size()) < n; ++t) {
+    if (t % 7 != 3 && t % 11 != 5) texel.push_back(t);
+  }
+  const GaussianQuantizedLayout layout{32, texel, dynamic};
+  encoder.Encode(frame, canonical.rotations, layout, 314, payload);
+  const std::string static_bytes = EncodeGaussianQuantizedStatic(canonical, layout);
   auto part = DecodeGaussianQuantizedStatic(static_bytes);
   ASSERT_TRUE(part.ok()) << part.status();
   GaussianCloud want;

@@ -45,6 +45,9 @@ struct Scene {
   GaussianCloud canonical, frame;
   std::vector<int> dynamic_index;
   std::vector<Mat3f> turn;
+  int resolution = 0;
+  std::vector<int> texel;  // a random increasing subset of the T×T grid
+  GaussianQuantizedLayout layout() const { return {resolution, texel, dynamic_index}; }
 };
 
 Scene RandomScene(int n) {
@@ -58,6 +61,11 @@ Scene RandomScene(int n) {
     for (int i = 0; i < 12; ++i) s.canonical.sh[12 * g + i] = static_cast<float>(rng.Uniform(-1, 1));
   }
   for (int g = 0; g < n; g += 3) s.dynamic_index.push_back(g);
+  s.resolution = static_cast<int>(std::ceil(std::sqrt(1.5 * n)));
+  for (int t = 0; static_cast<int>(s.texel.size()) < n; ++t) {
+    const int left = s.resolution * s.resolution - t, need = n - static_cast<int>(s.texel.size());
+    if (left <= need || rng.Uniform() < 0.7) s.texel.push_back(t);
+  }
   s.frame = s.canonical;
   for (float& p : s.frame.positions) p = static_cast<float>(rng.Uniform(-0.2, 0.3));
   for (int g : s.dynamic_index) {
@@ -91,10 +99,12 @@ TEST(GaussianQuantized, EveryFieldRoundTripsWithinItsStep) {
   const Scene s = RandomScene(3000);
   GaussianQuantizedEncoder encoder;
   std::string payload;
-  encoder.Encode(s.frame, s.canonical.rotations, s.dynamic_index, 77, payload);
-  auto part = DecodeGaussianQuantizedStatic(EncodeGaussianQuantizedStatic(s.canonical, s.dynamic_index));
+  encoder.Encode(s.frame, s.canonical.rotations, s.layout(), 77, payload);
+  auto part = DecodeGaussianQuantizedStatic(EncodeGaussianQuantizedStatic(s.canonical, s.layout()));
   ASSERT_TRUE(part.ok()) << part.status();
   EXPECT_EQ(part->dynamic_index, s.dynamic_index);
+  EXPECT_EQ(part->texel, s.texel);
+  EXPECT_EQ(part->resolution, s.resolution);
   EXPECT_EQ(part->canonical.rotations, s.canonical.rotations);
   EXPECT_EQ(part->canonical.sh, s.canonical.sh);
   GaussianCloud out;
@@ -172,11 +182,12 @@ TEST(GaussianQuantized, RenderOfAT256FrameIsWithin45DbOfFloat32) {
   canonical.scales = p.identity->lifted.scales;
   canonical.opacities = p.identity->lifted.opacities;
   canonical.sh = p.identity->lifted.sh;
-  const std::vector<int>& dynamic = p.rig->expression_gaussians;
+  const GaussianQuantizedLayout layout{p.rig->bindings->resolution, p.rig->bindings->texel,
+                                       p.rig->expression_gaussians};
   GaussianQuantizedEncoder encoder;
   std::string payload;
-  encoder.Encode(cloud, canonical.rotations, dynamic, 0, payload);
-  auto part = DecodeGaussianQuantizedStatic(EncodeGaussianQuantizedStatic(canonical, dynamic));
+  encoder.Encode(cloud, canonical.rotations, layout, 0, payload);
+  auto part = DecodeGaussianQuantizedStatic(EncodeGaussianQuantizedStatic(canonical, layout));
   ASSERT_TRUE(part.ok()) << part.status();
   GaussianCloud decoded;
   ASSERT_TRUE(ApplyGaussianQuantized(payload, *part, decoded).ok());
@@ -192,11 +203,17 @@ TEST(GaussianQuantized, RenderOfAT256FrameIsWithin45DbOfFloat32) {
 
 TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
   const Scene s = RandomScene(40);
-  const std::string good_static = EncodeGaussianQuantizedStatic(s.canonical, s.dynamic_index);
+  const std::string good_static = EncodeGaussianQuantizedStatic(s.canonical, s.layout());
   GaussianCloud bad_rotation = s.canonical;
   bad_rotation.rotations[4 * 5] = 3;
+  // dynamic_index[D − 1] (just before the texels) out of range; the last texel out of T².
+  const size_t texels_at = good_static.size() - 4 * s.texel.size();
   std::string out_of_range = good_static;
-  out_of_range.replace(out_of_range.size() - 4, 4, std::string("\xFF\x00\x00\x00", 4));
+  out_of_range.replace(texels_at - 4, 4, std::string("\xFF\x00\x00\x00", 4));
+  std::string texel_out = good_static;
+  texel_out.replace(good_static.size() - 4, 4, std::string("\xFF\xFF\x00\x00", 4));
+  std::string texel_repeated = good_static;
+  texel_repeated.replace(texels_at + 4, 4, good_static.substr(texels_at, 4));
   for (const auto& [bytes, what] : std::vector<std::pair<std::string, std::string>>{
            {"", "magic"},
            {good_static.substr(0, 20), "truncated header"},
@@ -204,8 +221,11 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
            {good_static + "x", "bytes, not"},
            {std::string(good_static).replace(8, 1, "\x09"), "version"},
            {std::string(good_static).replace(16, 1, "\x02"), "sh_degree"},
-           {EncodeGaussianQuantizedStatic(bad_rotation, s.dynamic_index), "rotations[5]"},
-           {out_of_range, "dynamic_index"},
+           {std::string(good_static).replace(8, 1, "\x01"), "version 1, expected 2"},
+           {EncodeGaussianQuantizedStatic(bad_rotation, s.layout()), "rotations[5]"},
+           {out_of_range, "dynamic_index is not increasing below N = 40"},
+           {texel_out, "texel is not increasing below T²"},
+           {texel_repeated, "texel is not increasing"},
        }) {
     auto r = DecodeGaussianQuantizedStatic(bytes);
     ASSERT_FALSE(r.ok()) << what;
@@ -215,9 +235,10 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
   ASSERT_TRUE(part.ok());
   GaussianQuantizedEncoder encoder;
   std::string good;
-  encoder.Encode(s.frame, s.canonical.rotations, s.dynamic_index, 1, good);
+  encoder.Encode(s.frame, s.canonical.rotations, s.layout(), 1, good);
   std::string other_n;
-  encoder.Encode(RandomScene(41).frame, RandomScene(41).canonical.rotations, s.dynamic_index, 1, other_n);
+  const Scene other = RandomScene(41);
+  encoder.Encode(other.frame, other.canonical.rotations, other.layout(), 1, other_n);
   const auto set_float = [&](size_t offset, float v) {
     std::string b = good;
     std::memcpy(b.data() + offset, &v, 4);
@@ -228,7 +249,7 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
   for (const auto& [bytes, what] : std::vector<std::pair<std::string, std::string>>{
            {"GAIAGD01", "magic"},
            {good.substr(0, 40), "truncated header"},
-           {std::string(good).replace(8, 1, "\x02"), "version"},
+           {std::string(good).replace(8, 1, "\x01"), "version 1, expected 2"},
            {other_n, "do not match"},
            {set_float(28, NAN), "non-finite"},
            {set_float(28, 1e9f), "box_min[0] > box_max[0]"},

@@ -1,0 +1,68 @@
+#include "core/encode/texel_prediction.h"
+
+namespace gaia {
+namespace {
+
+// Branch-free (the residuals' signs are random, a branch on them mispredicts half the time).
+uint32_t ZigZag(uint32_t e, int bits) {
+  const int32_t s = static_cast<int32_t>(e << (32 - bits)) >> (32 - bits);  // sign-extended
+  return (static_cast<uint32_t>(s) << 1) ^ static_cast<uint32_t>(s >> 31);
+}
+uint32_t UnZigZag(uint32_t z) { return (z >> 1) ^ (0u - (z & 1)); }
+
+// The index of the item above (0 where there is none) and the mask that keeps its value (0 there).
+size_t AboveIndex(int u) { return static_cast<size_t>(u & ~(u >> 31)); }
+uint32_t AboveMask(int u, uint32_t mask) { return mask & ~static_cast<uint32_t>(u >> 31); }
+
+template <typename T>
+void Predict(std::span<const T> a, std::span<const int> above, int bits, std::span<T> z) {
+  const uint32_t mask = (1u << bits) - 1;
+  uint32_t previous = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const uint32_t up = a[AboveIndex(above[k])] & AboveMask(above[k], mask);
+    const uint32_t v = (a[k] - up) & mask;
+    z[k] = static_cast<T>(ZigZag((v - previous) & mask, bits));
+    previous = v;
+  }
+}
+
+template <typename T>
+void Reconstruct(std::span<const T> z, std::span<const int> above, int bits, std::span<T> a) {
+  const uint32_t mask = (1u << bits) - 1;
+  uint32_t v = 0;
+  for (size_t k = 0; k < z.size(); ++k) {
+    v = (v + UnZigZag(z[k])) & mask;
+    const uint32_t up = a[AboveIndex(above[k])] & AboveMask(above[k], mask);
+    a[k] = static_cast<T>((v + up) & mask);
+  }
+}
+
+}  // namespace
+
+std::vector<int> ItemsAbove(std::span<const int> texel, int resolution) {
+  std::vector<int> above(texel.size(), -1);
+  size_t p = 0;
+  for (size_t k = 0; k < texel.size(); ++k) {
+    const int64_t target = static_cast<int64_t>(texel[k]) - resolution;
+    if (target < 0) continue;
+    while (p < k && texel[p] < target) ++p;
+    if (p < k && texel[p] == target) above[k] = static_cast<int>(p);
+  }
+  return above;
+}
+
+void PredictResiduals(std::span<const uint16_t> a, std::span<const int> above, int bits, std::span<uint16_t> z) {
+  Predict(a, above, bits, z);
+}
+void PredictResiduals(std::span<const uint8_t> a, std::span<const int> above, std::span<uint8_t> z) {
+  Predict(a, above, 8, z);
+}
+void ReconstructFromResiduals(std::span<const uint16_t> z, std::span<const int> above, int bits,
+                              std::span<uint16_t> a) {
+  Reconstruct(z, above, bits, a);
+}
+void ReconstructFromResiduals(std::span<const uint8_t> z, std::span<const int> above, std::span<uint8_t> a) {
+  Reconstruct(z, above, 8, a);
+}
+
+}  // namespace gaia
