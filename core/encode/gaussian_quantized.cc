@@ -51,21 +51,23 @@ float Dequantize(uint32_t q, float lo, float hi, uint32_t levels) {
   return hi > lo ? lo + static_cast<float>(q) * ((hi - lo) / static_cast<float>(levels)) : lo;
 }
 
-// Smallest three: the largest |component| made positive and dropped (its index in bits 31–30),
-// the other three in order as 10 bits each over [−1/√2, 1/√2].
+// Smallest three: the largest |component| (the first of equals) made positive and dropped (its
+// index in bits 31–30), the other three in order as 10 bits each over [−1/√2, 1/√2]. Selects, not
+// branches: which component is largest is as good as random from one Gaussian to the next.
 uint32_t PackRotation(const float* q) {
+  static constexpr int kKept[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
   int largest = 0;
+  float magnitude = std::abs(q[0]);
   for (int i = 1; i < 4; ++i) {
-    if (std::abs(q[i]) > std::abs(q[largest])) largest = i;
+    const bool larger = std::abs(q[i]) > magnitude;
+    largest = larger ? i : largest;
+    magnitude = larger ? std::abs(q[i]) : magnitude;
   }
   const float sign = q[largest] < 0 ? -1.0f : 1.0f;
   const float scale = QuantizeScale(-kInvSqrt2, kInvSqrt2, kRotationMax);
   uint32_t packed = static_cast<uint32_t>(largest) << 30;
-  int shift = 20;
-  for (int i = 0; i < 4; ++i) {
-    if (i == largest) continue;
-    packed |= Quantize(sign * q[i], -kInvSqrt2, scale, kRotationMax) << shift;
-    shift -= 10;
+  for (int i = 0; i < 3; ++i) {
+    packed |= Quantize(sign * q[kKept[largest][i]], -kInvSqrt2, scale, kRotationMax) << (20 - 10 * i);
   }
   return packed;
 }
@@ -91,12 +93,9 @@ Mat3f SkinningRotation(const float* q, const float* q_t) {
   return (QuaternionAt(q) * QuaternionAt(q_t).conjugate()).normalized().toRotationMatrix();
 }
 
-// The 16 dynamic channels of Gaussian g: log s, opacity, SH with band 1 turned back to canonical.
-void DynamicChannels(const GaussianCloud& frame, const float* q_t, int g, float* v) {
-  for (int i = 0; i < 3; ++i) v[i] = std::log(frame.scales[3 * g + i]);
-  v[3] = frame.opacities[g];
+// The SH channels (4–15) of Gaussian g: its SH with band 1 turned back to canonical axes.
+void CanonicalSh(const GaussianCloud& frame, const float* q_t, int g, float* canonical) {
   const float* sh = frame.sh_of(g);
-  float* canonical = v + 4;
   for (int i = 0; i < 3; ++i) canonical[i] = sh[i];
   RotateShBand1(SkinningRotation(frame.rotations.data() + 4 * g, q_t).transpose(), sh, canonical);
 }
@@ -207,6 +206,10 @@ struct GaussianQuantizedEncoder::Context {
   std::vector<float> channels;              // [kChannels, D]
   std::vector<uint8_t> codes, code_residuals;  // one channel
   std::vector<uint8_t> packed;                 // the zstd frame
+  // ln s of the dynamic Gaussians [D, 3] and the bits of the s they are of: an expression moves
+  // few scales, so most logs are the last frame's.
+  std::vector<uint32_t> scale_bits;
+  std::vector<float> log_scale;
   ~Context() { ZSTD_freeCCtx(cctx); }
 
   void Prepare(const GaussianQuantizedLayout& layout) {
@@ -219,8 +222,34 @@ struct GaussianQuantizedEncoder::Context {
     dynamic_index.assign(layout.dynamic_index.begin(), layout.dynamic_index.end());
     above = ItemsAbove(texel, resolution);
     dynamic_above = ItemsAbove(DynamicTexels(texel, dynamic_index), resolution);
+    scale_bits.assign(3 * dynamic_index.size(), ~0u);
+    log_scale.assign(3 * dynamic_index.size(), 0.0f);
+  }
+
+  // The 16 dynamic channels, channel-major into `channels`: ln s, opacity, canonical SH.
+  void DynamicChannels(const GaussianCloud& frame, const std::vector<float>& canonical_rotations) {
+    const size_t d = dynamic_index.size();
+    float sh[kShFloats];
+    for (size_t i = 0; i < d; ++i) {
+      const size_t g = static_cast<size_t>(dynamic_index[i]);
+      for (size_t a = 0; a < 3; ++a) {
+        const float s = frame.scales[3 * g + a];
+        uint32_t bits;
+        std::memcpy(&bits, &s, 4);
+        if (bits != scale_bits[3 * i + a]) {
+          scale_bits[3 * i + a] = bits;
+          log_scale[3 * i + a] = std::log(s);
+        }
+        channels[a * d + i] = log_scale[3 * i + a];
+      }
+      channels[3 * d + i] = frame.opacities[g];
+      CanonicalSh(frame, canonical_rotations.data() + 4 * g, static_cast<int>(g), sh);
+      for (int k = 0; k < kShFloats; ++k) channels[(4 + k) * d + i] = sh[k];
+    }
   }
 };
+
+
 
 GaussianQuantizedEncoder::GaussianQuantizedEncoder() : context_(std::make_unique<Context>()) {}
 GaussianQuantizedEncoder::~GaussianQuantizedEncoder() = default;
@@ -244,17 +273,14 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const std::vec
     }
   }
   c.channels.resize(kChannels * d);
-  float v[kChannels];
+  c.DynamicChannels(frame, canonical_rotations);
   float lo[kChannels], hi[kChannels];
-  std::fill(lo, lo + kChannels, 0.0f);
-  std::fill(hi, hi + kChannels, 0.0f);
-  for (size_t i = 0; i < d; ++i) {
-    const int g = c.dynamic_index[i];
-    DynamicChannels(frame, canonical_rotations.data() + 4 * static_cast<size_t>(g), g, v);
-    for (int k = 0; k < kChannels; ++k) {
-      c.channels[k * d + i] = v[k];
-      lo[k] = i == 0 ? v[k] : std::min(lo[k], v[k]);
-      hi[k] = i == 0 ? v[k] : std::max(hi[k], v[k]);
+  for (int k = 0; k < kChannels; ++k) {
+    const float* channel = c.channels.data() + k * d;
+    lo[k] = hi[k] = d > 0 ? channel[0] : 0.0f;
+    for (size_t i = 0; i < d; ++i) {
+      lo[k] = std::min(lo[k], channel[i]);
+      hi[k] = std::max(hi[k], channel[i]);
     }
   }
   body_.resize(BodyBytes(n, d));
