@@ -37,6 +37,8 @@ void Put(std::string& out, T v) {
 // dynamic channels one plane each.
 size_t BodyBytes(size_t n, size_t d) { return 6 * n + n + 6 * n + kChannels * d; }
 constexpr size_t kStaticHeader = 28;
+// T² and every texel fit in 32 bits.
+constexpr uint32_t kMaxResolution = 65535;
 size_t StaticBytes(size_t n, size_t d) { return kStaticHeader + (4 + 3 + 1 + kShFloats) * 4 * n + 4 * d + 4 * n; }
 
 // x in [lo, hi] to 0..levels: round((x − lo)·(levels / (hi − lo))), 0 where the range is empty
@@ -357,6 +359,9 @@ absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::strin
   if (version != kVersion) return Bad("static", absl::StrFormat("version %d, expected %d", version, kVersion));
   if (!r.Get(n) || !r.Get(degree) || !r.Get(d) || !r.Get(resolution)) return Bad("static", "truncated header");
   if (degree != kShDegree) return Bad("static", absl::StrFormat("sh_degree %d, expected %d", degree, kShDegree));
+  if (resolution < 1 || resolution > kMaxResolution) {
+    return Bad("static", absl::StrFormat("T = %d, expected 1 to %d", resolution, kMaxResolution));
+  }
   const double need = static_cast<double>(StaticBytes(n, d)) - kStaticHeader;
   if (need != static_cast<double>(r.Rest().size())) {
     return Bad("static", absl::StrFormat("%d Gaussians and %d dynamic take %.0f bytes, not %d", n, d, need,

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include <zstd.h>
+
 #include <Eigen/Geometry>
 
 #include "core/head/face_anchors.h"
@@ -222,6 +224,8 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
            {std::string(good_static).replace(8, 1, "\x09"), "version"},
            {std::string(good_static).replace(16, 1, "\x02"), "sh_degree"},
            {std::string(good_static).replace(8, 1, "\x01"), "version 1, expected 2"},
+           {std::string(good_static).replace(24, 4, std::string("\x04\x01\x01\xBB", 4)), "T = 3137405188, expected 1 to 65535"},
+           {std::string(good_static).replace(24, 4, std::string(4, '\0')), "T = 0"},
            {EncodeGaussianQuantizedStatic(bad_rotation, s.layout()), "rotations[5]"},
            {out_of_range, "dynamic_index is not increasing below N = 40"},
            {texel_out, "texel is not increasing below T²"},
@@ -246,6 +250,17 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
   };
   std::string corrupt = good;
   corrupt[corrupt.size() - 5] ^= 0x5A;
+  // A well-formed zstd body whose `largest` plane (after the 6·N position bytes) names index 7.
+  std::string bad_largest = good.substr(0, 184);
+  {
+    const size_t n = s.frame.size();
+    std::string body(13 * n + 16 * s.dynamic_index.size(), '\0');
+    ASSERT_EQ(ZSTD_decompress(body.data(), body.size(), good.data() + 184, good.size() - 184), body.size());
+    body[6 * n + 2] = 7;
+    std::string packed(ZSTD_compressBound(body.size()), '\0');
+    packed.resize(ZSTD_compress(packed.data(), packed.size(), body.data(), body.size(), 1));
+    bad_largest += packed;
+  }
   for (const auto& [bytes, what] : std::vector<std::pair<std::string, std::string>>{
            {"GAIAGD01", "magic"},
            {good.substr(0, 40), "truncated header"},
@@ -257,6 +272,7 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
            {std::string(good).replace(180, 1, "\x01"), "body_size"},
            {good.substr(0, good.size() - 3), "zstd"},
            {corrupt, "zstd"},
+           {bad_largest, "rotation 2: largest component index 7 > 3"},
        }) {
     GaussianCloud cloud;
     auto r = ApplyGaussianQuantized(bytes, *part, cloud);
