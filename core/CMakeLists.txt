@@ -23,9 +23,6 @@ gaia_core_library(util DEPS Eigen3::Eigen absl::status absl::statusor absl::stri
 gaia_core_library(render DEPS gaia_util)
 gaia_core_library(io DEPS gaia_render nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBZIP ZLIB::ZLIB)
 gaia_core_library(encode DEPS gaia_render PRIVATE PkgConfig::OIIO ZLIB::ZLIB PkgConfig::ZSTD)
-# Until their byte readers are one: gaussian_quantized.cc defines helpers of the same names as
-# gaussian_buffer.cc, so it stays out of the encode library's unity source.
-set_source_files_properties(encode/gaussian_quantized.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 gaia_core_library(head DEPS gaia_io)
 gaia_core_library(uv DEPS gaia_head)
 gaia_core_library(attributes DEPS gaia_uv)

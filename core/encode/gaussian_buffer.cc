@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "absl/strings/str_format.h"
+#include "core/encode/byte_stream.h"
 
 namespace gaia {
 namespace {
@@ -15,12 +16,6 @@ constexpr uint32_t kStaticVersion = 1;
 // Version 2: every Gaussian's SH in every frame (band 1 turns with the head, as in the images).
 constexpr uint32_t kDynamicVersion = 2;
 
-// x86-64 is little-endian, so the in-memory bytes are the wire bytes.
-template <typename T>
-void Put(std::string& out, T v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-
 void PutValues(std::string& out, const float* v, size_t n, GaussianDType dtype) {
   if (dtype == GaussianDType::kF32) {
     out.append(reinterpret_cast<const char*>(v), n * sizeof(float));
@@ -29,43 +24,17 @@ void PutValues(std::string& out, const float* v, size_t n, GaussianDType dtype) 
   for (size_t i = 0; i < n; ++i) Put(out, Eigen::half(v[i]).x);
 }
 
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  template <typename T>
-  bool Get(T& v) {
-    if (pos_ + sizeof(T) > bytes_.size()) return false;
-    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return true;
+// n values of `dtype` into v; false when fewer remain.
+bool GetValues(ByteReader& r, float* v, size_t n, GaussianDType dtype) {
+  if (dtype == GaussianDType::kF32) return r.GetFloats(v, n);
+  if (n > r.remaining() / sizeof(uint16_t)) return false;
+  for (size_t i = 0; i < n; ++i) {
+    Eigen::half h;
+    r.Get(h.x);
+    v[i] = static_cast<float>(h);
   }
-  bool GetValues(float* v, size_t n, GaussianDType dtype) {
-    const size_t item = dtype == GaussianDType::kF32 ? 4 : 2;
-    if (n > (bytes_.size() - pos_) / item) return false;
-    for (size_t i = 0; i < n; ++i) {
-      if (dtype == GaussianDType::kF32) {
-        Get(v[i]);
-      } else {
-        uint16_t bits = 0;
-        Get(bits);
-        Eigen::half h;
-        h.x = bits;
-        v[i] = static_cast<float>(h);
-      }
-    }
-    return true;
-  }
-  bool Magic(const char (&m)[8]) {
-    if (bytes_.size() - pos_ < 8 || std::memcmp(bytes_.data() + pos_, m, 8) != 0) return false;
-    pos_ += 8;
-    return true;
-  }
-  bool AtEnd() const { return pos_ == bytes_.size(); }
-
- private:
-  std::string_view bytes_;
-  size_t pos_ = 0;
-};
+  return true;
+}
 
 absl::Status Bad(const char* part, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrFormat("gaussian %s buffer: %s", part, what));
@@ -109,7 +78,7 @@ void EncodeGaussianDynamic(const GaussianCloud& cloud, const std::vector<int>& d
 }
 
 absl::StatusOr<GaussianStaticPart> DecodeGaussianStatic(std::string_view bytes) {
-  Reader r(bytes);
+  ByteReader r(bytes);
   uint32_t version, dtype_value, n, degree, d;
   if (!r.Magic(kStaticMagic)) return Bad("static", "magic is not GAIAGS01");
   if (!r.Get(version) || !r.Get(dtype_value) || !r.Get(n) || !r.Get(degree) || !r.Get(d)) {
@@ -128,9 +97,9 @@ absl::StatusOr<GaussianStaticPart> DecodeGaussianStatic(std::string_view bytes) 
   }
   GaussianStaticPart part;
   part.cloud.Resize(static_cast<int>(n), static_cast<int>(degree));
-  if (!r.GetValues(part.cloud.scales.data(), part.cloud.scales.size(), *dtype) ||
-      !r.GetValues(part.cloud.opacities.data(), part.cloud.opacities.size(), *dtype) ||
-      !r.GetValues(part.cloud.sh.data(), part.cloud.sh.size(), *dtype)) {
+  if (!GetValues(r, part.cloud.scales.data(), part.cloud.scales.size(), *dtype) ||
+      !GetValues(r, part.cloud.opacities.data(), part.cloud.opacities.size(), *dtype) ||
+      !GetValues(r, part.cloud.sh.data(), part.cloud.sh.size(), *dtype)) {
     return Bad("static", "truncated arrays");
   }
   part.dynamic_index.resize(d);
@@ -146,7 +115,7 @@ absl::StatusOr<GaussianStaticPart> DecodeGaussianStatic(std::string_view bytes) 
 
 absl::StatusOr<uint64_t> ApplyGaussianDynamic(std::string_view bytes, const std::vector<int>& dynamic_index,
                                               GaussianCloud& cloud) {
-  Reader r(bytes);
+  ByteReader r(bytes);
   uint32_t version, dtype_value, n, d;
   uint64_t sequence;
   if (!r.Magic(kDynamicMagic)) return Bad("dynamic", "magic is not GAIAGD01");
@@ -162,11 +131,11 @@ absl::StatusOr<uint64_t> ApplyGaussianDynamic(std::string_view bytes, const std:
     return Bad("dynamic", absl::StrFormat("N = %d, D = %d do not match the static part (%d, %d)", n, d,
                                           cloud.size(), dynamic_index.size()));
   }
-  bool ok = r.GetValues(cloud.positions.data(), cloud.positions.size(), *dtype) &&
-            r.GetValues(cloud.rotations.data(), cloud.rotations.size(), *dtype);
-  for (int g : dynamic_index) ok = ok && r.GetValues(cloud.scales.data() + 3 * g, 3, *dtype);
-  for (int g : dynamic_index) ok = ok && r.GetValues(cloud.opacities.data() + g, 1, *dtype);
-  ok = ok && r.GetValues(cloud.sh.data(), cloud.sh.size(), *dtype);
+  bool ok = GetValues(r, cloud.positions.data(), cloud.positions.size(), *dtype) &&
+            GetValues(r, cloud.rotations.data(), cloud.rotations.size(), *dtype);
+  for (int g : dynamic_index) ok = ok && GetValues(r, cloud.scales.data() + 3 * g, 3, *dtype);
+  for (int g : dynamic_index) ok = ok && GetValues(r, cloud.opacities.data() + g, 1, *dtype);
+  ok = ok && GetValues(r, cloud.sh.data(), cloud.sh.size(), *dtype);
   if (!ok) return Bad("dynamic", "truncated arrays");
   if (!r.AtEnd()) return Bad("dynamic", "trailing bytes");
   return sequence;

@@ -10,14 +10,15 @@
 #include <Eigen/Geometry>
 
 #include "absl/strings/str_format.h"
+#include "core/encode/byte_stream.h"
 #include "core/encode/texel_prediction.h"
 #include "core/render/sh_rotation.h"
 
 namespace gaia {
 namespace {
 
-constexpr char kStaticMagic[8] = {'G', 'A', 'I', 'A', 'Q', 'S', '0', '1'};
-constexpr char kFrameMagic[8] = {'G', 'A', 'I', 'A', 'Q', 'D', '0', '1'};
+constexpr char kQuantizedStaticMagic[8] = {'G', 'A', 'I', 'A', 'Q', 'S', '0', '1'};
+constexpr char kQuantizedFrameMagic[8] = {'G', 'A', 'I', 'A', 'Q', 'D', '0', '1'};
 constexpr uint32_t kVersion = 2;
 constexpr int kShDegree = 1;
 constexpr int kShFloats = 12;
@@ -27,11 +28,6 @@ constexpr int kZstdLevel = 1;
 constexpr float kInvSqrt2 = 0.70710678118654752f;
 constexpr uint32_t kRotationBits = 10;
 constexpr uint32_t kRotationMax = (1u << kRotationBits) - 1;
-
-template <typename T>
-void Put(std::string& out, T v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
 
 // Positions 3 × 2 planes, the largest component's index, the other three 3 × 2 planes, the
 // dynamic channels one plane each.
@@ -131,36 +127,7 @@ std::vector<int> DynamicTexels(std::span<const int> texel, std::span<const int> 
   return t;
 }
 
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  template <typename T>
-  bool Get(T& v) {
-    if (bytes_.size() - pos_ < sizeof(T)) return false;
-    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return true;
-  }
-  bool GetFloats(float* v, size_t n) {
-    if (n > (bytes_.size() - pos_) / 4) return false;
-    std::memcpy(v, bytes_.data() + pos_, 4 * n);
-    pos_ += 4 * n;
-    return true;
-  }
-  bool Magic(const char (&m)[8]) {
-    if (bytes_.size() - pos_ < 8 || std::memcmp(bytes_.data() + pos_, m, 8) != 0) return false;
-    pos_ += 8;
-    return true;
-  }
-  std::string_view Rest() const { return bytes_.substr(pos_); }
-  bool AtEnd() const { return pos_ == bytes_.size(); }
-
- private:
-  std::string_view bytes_;
-  size_t pos_ = 0;
-};
-
-absl::Status Bad(const char* part, const std::string& what) {
+absl::Status Invalid(const char* part, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrFormat("GAUSSIANS_Q %s: %s", part, what));
 }
 
@@ -182,7 +149,7 @@ ZSTD_CCtx* NewCompressor() {
 }  // namespace
 
 std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const GaussianQuantizedLayout& layout) {
-  std::string out(kStaticMagic, 8);
+  std::string out(kQuantizedStaticMagic, 8);
   Put(out, kVersion);
   Put(out, static_cast<uint32_t>(canonical.size()));
   Put(out, static_cast<uint32_t>(canonical.sh_degree));
@@ -323,7 +290,7 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const std::vec
     body += d;
   }
 
-  out.assign(kFrameMagic, 8);
+  out.assign(kQuantizedFrameMagic, 8);
   Put(out, kVersion);
   Put(out, static_cast<uint32_t>(n));
   Put(out, static_cast<uint32_t>(d));
@@ -352,19 +319,19 @@ bool Increasing(const std::vector<int>& v, int64_t limit) {
 }  // namespace
 
 absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::string_view bytes) {
-  Reader r(bytes);
+  ByteReader r(bytes);
   uint32_t version, n, degree, d, resolution;
-  if (!r.Magic(kStaticMagic)) return Bad("static", "magic is not GAIAQS01");
-  if (!r.Get(version)) return Bad("static", "truncated header");
-  if (version != kVersion) return Bad("static", absl::StrFormat("version %d, expected %d", version, kVersion));
-  if (!r.Get(n) || !r.Get(degree) || !r.Get(d) || !r.Get(resolution)) return Bad("static", "truncated header");
-  if (degree != kShDegree) return Bad("static", absl::StrFormat("sh_degree %d, expected %d", degree, kShDegree));
+  if (!r.Magic(kQuantizedStaticMagic)) return Invalid("static", "magic is not GAIAQS01");
+  if (!r.Get(version)) return Invalid("static", "truncated header");
+  if (version != kVersion) return Invalid("static", absl::StrFormat("version %d, expected %d", version, kVersion));
+  if (!r.Get(n) || !r.Get(degree) || !r.Get(d) || !r.Get(resolution)) return Invalid("static", "truncated header");
+  if (degree != kShDegree) return Invalid("static", absl::StrFormat("sh_degree %d, expected %d", degree, kShDegree));
   if (resolution < 1 || resolution > kMaxResolution) {
-    return Bad("static", absl::StrFormat("T = %d, expected 1 to %d", resolution, kMaxResolution));
+    return Invalid("static", absl::StrFormat("T = %d, expected 1 to %d", resolution, kMaxResolution));
   }
   const double need = static_cast<double>(StaticBytes(n, d)) - kStaticHeader;
   if (need != static_cast<double>(r.Rest().size())) {
-    return Bad("static", absl::StrFormat("%d Gaussians and %d dynamic take %.0f bytes, not %d", n, d, need,
+    return Invalid("static", absl::StrFormat("%d Gaussians and %d dynamic take %.0f bytes, not %d", n, d, need,
                                          r.Rest().size()));
   }
   GaussianQuantizedStatic part;
@@ -372,11 +339,11 @@ absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::strin
   for (std::vector<float>* v : {&part.canonical.rotations, &part.canonical.scales, &part.canonical.opacities,
                                 &part.canonical.sh}) {
     r.GetFloats(v->data(), v->size());
-    if (!AllFinite(v->data(), v->size())) return Bad("static", "non-finite attribute");
+    if (!AllFinite(v->data(), v->size())) return Invalid("static", "non-finite attribute");
   }
   for (size_t g = 0; g < n; ++g) {
     if (std::abs(QuaternionAt(part.canonical.rotations.data() + 4 * g).norm() - 1.0f) > 1e-3f) {
-      return Bad("static", absl::StrFormat("rotations[%d] is not a unit quaternion", g));
+      return Invalid("static", absl::StrFormat("rotations[%d] is not a unit quaternion", g));
     }
   }
   for (std::vector<int>* v : {&part.dynamic_index, &part.texel}) {
@@ -388,11 +355,11 @@ absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::strin
     }
   }
   if (!Increasing(part.dynamic_index, n)) {
-    return Bad("static", absl::StrFormat("dynamic_index is not increasing below N = %d", n));
+    return Invalid("static", absl::StrFormat("dynamic_index is not increasing below N = %d", n));
   }
   const int64_t texels = static_cast<int64_t>(resolution) * resolution;
   if (!Increasing(part.texel, texels)) {
-    return Bad("static", absl::StrFormat("texel is not increasing below T² = %d (T = %d)", texels, resolution));
+    return Invalid("static", absl::StrFormat("texel is not increasing below T² = %d (T = %d)", texels, resolution));
   }
   part.resolution = static_cast<int>(resolution);
   part.above = ItemsAbove(part.texel, part.resolution);
@@ -402,42 +369,42 @@ absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::strin
 
 absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, GaussianQuantizedStatic& part,
                                                 GaussianCloud& cloud) {
-  Reader r(bytes);
+  ByteReader r(bytes);
   uint32_t version, n, d, body_size;
   uint64_t sequence;
   float box[6], lo[kChannels], hi[kChannels];
-  if (!r.Magic(kFrameMagic)) return Bad("frame", "magic is not GAIAQD01");
-  if (!r.Get(version)) return Bad("frame", "truncated header");
-  if (version != kVersion) return Bad("frame", absl::StrFormat("version %d, expected %d", version, kVersion));
+  if (!r.Magic(kQuantizedFrameMagic)) return Invalid("frame", "magic is not GAIAQD01");
+  if (!r.Get(version)) return Invalid("frame", "truncated header");
+  if (version != kVersion) return Invalid("frame", absl::StrFormat("version %d, expected %d", version, kVersion));
   if (!r.Get(n) || !r.Get(d) || !r.Get(sequence) || !r.GetFloats(box, 6) || !r.GetFloats(lo, kChannels) ||
       !r.GetFloats(hi, kChannels) || !r.Get(body_size)) {
-    return Bad("frame", "truncated header");
+    return Invalid("frame", "truncated header");
   }
   const size_t expected_n = static_cast<size_t>(part.canonical.size());
   if (n != expected_n || d != part.dynamic_index.size()) {
-    return Bad("frame", absl::StrFormat("N = %d, D = %d do not match the static part (%d, %d)", n, d, expected_n,
+    return Invalid("frame", absl::StrFormat("N = %d, D = %d do not match the static part (%d, %d)", n, d, expected_n,
                                         part.dynamic_index.size()));
   }
   if (!AllFinite(box, 6) || !AllFinite(lo, kChannels) || !AllFinite(hi, kChannels)) {
-    return Bad("frame", "non-finite bounding box or channel range");
+    return Invalid("frame", "non-finite bounding box or channel range");
   }
   for (int a = 0; a < 3; ++a) {
-    if (box[a] > box[3 + a]) return Bad("frame", absl::StrFormat("box_min[%d] > box_max[%d]", a, a));
+    if (box[a] > box[3 + a]) return Invalid("frame", absl::StrFormat("box_min[%d] > box_max[%d]", a, a));
   }
   for (int k = 0; k < kChannels; ++k) {
-    if (lo[k] > hi[k]) return Bad("frame", absl::StrFormat("channel %d: lo > hi", k));
+    if (lo[k] > hi[k]) return Invalid("frame", absl::StrFormat("channel %d: lo > hi", k));
   }
   const size_t expected_body = BodyBytes(n, d);
   if (body_size != expected_body) {
-    return Bad("frame", absl::StrFormat("body_size %d, expected %d for N = %d, D = %d", body_size, expected_body, n, d));
+    return Invalid("frame", absl::StrFormat("body_size %d, expected %d for N = %d, D = %d", body_size, expected_body, n, d));
   }
   const std::string_view packed = r.Rest();
   const unsigned long long content = ZSTD_getFrameContentSize(packed.data(), packed.size());
-  if (content != expected_body) return Bad("frame", "zstd frame missing, corrupt or of the wrong size");
+  if (content != expected_body) return Invalid("frame", "zstd frame missing, corrupt or of the wrong size");
   std::vector<uint8_t> body(expected_body);
   const size_t got = ZSTD_decompress(body.data(), body.size(), packed.data(), packed.size());
   if (ZSTD_isError(got) || got != expected_body) {
-    return Bad("frame", absl::StrFormat("zstd: %s", ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short body"));
+    return Invalid("frame", absl::StrFormat("zstd: %s", ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short body"));
   }
   cloud.Resize(static_cast<int>(n), kShDegree);
   const uint8_t* in = body.data();
@@ -451,7 +418,7 @@ absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, Gaussian
   const std::span<const uint8_t> largest(in, n);
   in += n;
   for (size_t g = 0; g < n; ++g) {
-    if (largest[g] > 3) return Bad("frame", absl::StrFormat("rotation %d: largest component index %d > 3", g, largest[g]));
+    if (largest[g] > 3) return Invalid("frame", absl::StrFormat("rotation %d: largest component index %d > 3", g, largest[g]));
   }
   std::vector<int> rotation_above;
   RotationAbove(part.above, largest, rotation_above);
