@@ -23,7 +23,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kDeg = 180.0 / M_PI;
+constexpr double kDegreesPerRadian = 180.0 / kPi;
 
 json PointsJson(const Landmarks68& points) {
   json out = json::array();
@@ -49,8 +49,8 @@ json FitJson(const std::string& photo, const PhotoFit& f) {
           {"rms_jaw_px", f.fit.rms_jaw_px},
           {"face_size_px", f.fit.face_size_px},
           {"iterations", f.fit.iterations},
-          {"view", {{"yaw_deg", f.fit.view.yaw * kDeg}, {"pitch_deg", f.fit.view.pitch * kDeg},
-                    {"roll_deg", f.fit.view.roll * kDeg}}},
+          {"view", {{"yaw_deg", f.fit.view.yaw * kDegreesPerRadian}, {"pitch_deg", f.fit.view.pitch * kDegreesPerRadian},
+                    {"roll_deg", f.fit.view.roll * kDegreesPerRadian}}},
           {"camera", json::parse(CameraToJson(f.fit.camera))},
           {"params", ParamsJson(f.fit.params)},
           {"neutral", ParamsJson(neutral)}};
@@ -197,13 +197,6 @@ absl::Status WriteAvatarRenders(const FitPhotoOptions& o, PhotoFit fit) {
   return WritePngDisplay(o.avatar_dir + "/sheet.png", sheet);
 }
 
-absl::Status WriteText(const std::string& path, const std::string& text) {
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) return absl::NotFoundError("--out: cannot open '" + path + "'");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-  if (std::fclose(file) != 0 || !ok) return absl::DataLossError("--out: write failed for '" + path + "'");
-  return absl::OkStatus();
-}
 
 }  // namespace
 
@@ -215,11 +208,11 @@ absl::Status RunFitPhoto(const FitPhotoOptions& o) {
   ASSIGN_OR_RETURN(auto head, LoadHeadModel(o.head_model));
   ASSIGN_OR_RETURN(PhotoFit fit,
                    FitPhoto(*models, *head, {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, "photo"));
-  RETURN_IF_ERROR(WriteText(o.out_path, FitJson(o.photo_path, fit).dump(1) + "\n"));
+  RETURN_IF_ERROR(WriteFileAtomically(o.out_path, FitJson(o.photo_path, fit).dump(1) + "\n", "--out"));
   if (!o.preview_path.empty()) RETURN_IF_ERROR(WritePngDisplay(o.preview_path, Preview(*head, fit)));
   std::printf("fit-photo: face %.0f×%.0f px (score %.3f), yaw %.1f° pitch %.1f° roll %.1f°, rms %.2f px -> %s\n",
               fit.face.detection.box.width, fit.face.detection.box.height, fit.face.detection.score,
-              fit.fit.view.yaw * kDeg, fit.fit.view.pitch * kDeg, fit.fit.view.roll * kDeg, fit.fit.rms_inner_px,
+              fit.fit.view.yaw * kDegreesPerRadian, fit.fit.view.pitch * kDegreesPerRadian, fit.fit.view.roll * kDegreesPerRadian, fit.fit.rms_inner_px,
               o.out_path.c_str());
   if (!o.avatar_dir.empty()) return WriteAvatarRenders(o, std::move(fit));
   return absl::OkStatus();

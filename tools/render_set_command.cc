@@ -93,13 +93,6 @@ class IdentityRun {
   Points3f rest_landmarks_;
 };
 
-absl::Status WriteText(const std::string& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) return absl::NotFoundError("--out: cannot open '" + path + "'");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) return absl::DataLossError("--out: write failed for '" + path + "'");
-  return absl::OkStatus();
-}
 
 }  // namespace
 
@@ -144,7 +137,7 @@ absl::Status RunRenderSet(const std::string& set_path, const AvatarCommandOption
                     {"generator", options.generator},
                     {"resolution", options.resolution},
                     {"renders", renders}};
-  RETURN_IF_ERROR(WriteText(options.out_path + "/renders.json", doc.dump(1) + "\n"));
+  RETURN_IF_ERROR(WriteFileAtomically(options.out_path + "/renders.json", doc.dump(1) + "\n", "--out"));
   std::printf("render-set: wrote %zu renders to %s\n", set.size(), options.out_path.c_str());
   return absl::OkStatus();
 }

@@ -17,21 +17,21 @@
 namespace gaia {
 namespace {
 
-absl::Status Invalid(const std::string& why) { return absl::InvalidArgumentError(absl::StrCat("image: ", why)); }
+absl::Status InvalidImage(const std::string& why) { return absl::InvalidArgumentError(absl::StrCat("image: ", why)); }
 
 bool StartsWith(std::span<const uint8_t> bytes, std::span<const uint8_t> magic) {
   return bytes.size() >= magic.size() && std::equal(magic.begin(), magic.end(), bytes.begin());
 }
 
-struct Format {
+struct ImageFormat {
   const char* name;    // for messages
   const char* plugin;  // OpenImageIO's format name
 };
 
-constexpr Format kJpegFormat = {"JPEG", "jpeg"}, kPngFormat = {"PNG", "png"};
+constexpr ImageFormat kJpegFormat = {"JPEG", "jpeg"}, kPngFormat = {"PNG", "png"};
 
 // The format of the bytes' magic; null when they are neither JPEG nor PNG.
-const Format* FormatOf(std::span<const uint8_t> bytes) {
+const ImageFormat* FormatOf(std::span<const uint8_t> bytes) {
   static constexpr std::array<uint8_t, 3> kJpegMagic = {0xFF, 0xD8, 0xFF};
   static constexpr std::array<uint8_t, 8> kPngMagic = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
   if (StartsWith(bytes, kJpegMagic)) return &kJpegFormat;
@@ -50,12 +50,12 @@ absl::Status CheckPngChunks(std::span<const uint8_t> bytes) {
   size_t offset = 8;
   while (true) {
     if (bytes.size() - offset < 12) {
-      return Invalid(absl::StrFormat("corrupt PNG: truncated at byte %d (no IEND chunk)", offset));
+      return InvalidImage(absl::StrFormat("corrupt PNG: truncated at byte %d (no IEND chunk)", offset));
     }
     const uint32_t length = BigEndian32(&bytes[offset]);
     const std::string type(reinterpret_cast<const char*>(&bytes[offset + 4]), 4);
     if (length > bytes.size() - offset - 12) {
-      return Invalid(absl::StrFormat("corrupt PNG: truncated: chunk '%s' at byte %d needs %d bytes, %d remain",
+      return InvalidImage(absl::StrFormat("corrupt PNG: truncated: chunk '%s' at byte %d needs %d bytes, %d remain",
                                      absl::CHexEscape(type), offset, uint64_t{length} + 12, bytes.size() - offset));
     }
     if (type == "IEND") return absl::OkStatus();
@@ -89,10 +89,10 @@ absl::StatusOr<Rgb8Image> Reoriented(Rgb8Image image, int orientation) {
   OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("Orientation", orientation);
   const OIIO::ImageBuf upright = OIIO::ImageBufAlgo::reorient(OIIO::ImageBuf(spec, image.rgb.data()), 1);
-  if (upright.has_error()) return Invalid(absl::StrCat("cannot apply the EXIF orientation: ", upright.geterror()));
+  if (upright.has_error()) return InvalidImage(absl::StrCat("cannot apply the EXIF orientation: ", upright.geterror()));
   Rgb8Image out{upright.spec().width, upright.spec().height, std::vector<uint8_t>(image.rgb.size())};
   if (!upright.get_pixels(upright.roi(), OIIO::TypeDesc::UINT8, out.rgb.data())) {
-    return Invalid(absl::StrCat("cannot apply the EXIF orientation: ", upright.geterror()));
+    return InvalidImage(absl::StrCat("cannot apply the EXIF orientation: ", upright.geterror()));
   }
   return out;
 }
@@ -100,13 +100,13 @@ absl::StatusOr<Rgb8Image> Reoriented(Rgb8Image image, int orientation) {
 }  // namespace
 
 absl::StatusOr<Rgb8Image> DecodeImage(std::span<const uint8_t> bytes, const ImageDecodeLimits& limits) {
-  if (bytes.empty()) return Invalid("no bytes (empty file)");
+  if (bytes.empty()) return InvalidImage("no bytes (empty file)");
   if (bytes.size() > limits.max_bytes) {
-    return Invalid(absl::StrFormat("%d bytes exceed the limit of %d bytes", bytes.size(), limits.max_bytes));
+    return InvalidImage(absl::StrFormat("%d bytes exceed the limit of %d bytes", bytes.size(), limits.max_bytes));
   }
-  const Format* format = FormatOf(bytes);
+  const ImageFormat* format = FormatOf(bytes);
   if (format == nullptr) {
-    return Invalid(absl::StrCat("unsupported format: not a JPEG or PNG (first bytes ", FirstBytesHex(bytes), ")"));
+    return InvalidImage(absl::StrCat("unsupported format: not a JPEG or PNG (first bytes ", FirstBytesHex(bytes), ")"));
   }
   if (format == &kPngFormat) RETURN_IF_ERROR(CheckPngChunks(bytes));
   OIIO::Filesystem::IOMemReader reader(const_cast<uint8_t*>(bytes.data()), bytes.size());
@@ -118,17 +118,17 @@ absl::StatusOr<Rgb8Image> DecodeImage(std::span<const uint8_t> bytes, const Imag
   std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::create(format->plugin, false, &config, proxy);
   OIIO::ImageSpec opened;
   if (in == nullptr || !in->open("photo", opened, config)) {
-    return Invalid(absl::StrCat("corrupt ", format->name, ": ",
+    return InvalidImage(absl::StrCat("corrupt ", format->name, ": ",
                                 DecoderError(in == nullptr ? OIIO::geterror() : in->geterror())));
   }
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.nchannels > 4 ||
       !spec.channelformats.empty()) {
-    return Invalid(absl::StrFormat("corrupt %s: %d×%d pixels, %d channels", format->name, spec.width, spec.height,
+    return InvalidImage(absl::StrFormat("corrupt %s: %d×%d pixels, %d channels", format->name, spec.width, spec.height,
                                    spec.nchannels));
   }
   if (spec.width > limits.max_side || spec.height > limits.max_side) {
-    return Invalid(absl::StrFormat("%d×%d pixels exceed the limit of %d per side", spec.width, spec.height,
+    return InvalidImage(absl::StrFormat("%d×%d pixels exceed the limit of %d per side", spec.width, spec.height,
                                    limits.max_side));
   }
   const int channels = spec.nchannels;
@@ -138,14 +138,14 @@ absl::StatusOr<Rgb8Image> DecodeImage(std::span<const uint8_t> bytes, const Imag
   // read_image writes every sample or fails (a 100-byte header may claim 4096²).
   const std::unique_ptr<uint8_t[]> native(new uint8_t[samples * spec.format.size()]);
   if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UNKNOWN, native.get())) {
-    return Invalid(absl::StrCat("corrupt ", format->name, ": ", DecoderError(in->geterror())));
+    return InvalidImage(absl::StrCat("corrupt ", format->name, ": ", DecoderError(in->geterror())));
   }
   std::unique_ptr<uint8_t[]> converted;
   if (spec.format != OIIO::TypeDesc::UINT8) {
     converted.reset(new uint8_t[samples]);
     if (!OIIO::convert_pixel_values(spec.format, native.get(), OIIO::TypeDesc::UINT8, converted.get(),
                                     static_cast<int>(samples))) {
-      return Invalid(absl::StrCat("corrupt ", format->name, ": unsupported sample type ", spec.format.c_str()));
+      return InvalidImage(absl::StrCat("corrupt ", format->name, ": unsupported sample type ", spec.format.c_str()));
     }
   }
   Rgb8Image image{spec.width, spec.height,
