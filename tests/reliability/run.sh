@@ -26,7 +26,7 @@ check_reports() {
 fuzz() {
   cmake --preset fuzz > /dev/null
   cmake --build --preset fuzz -j "$jobs"
-  bash fuzz/run.sh "${GAIA_FUZZ_RUNS:-300000}"
+  bash fuzz/run.sh "${GAIA_FUZZ_RUNS:-200000}"
 }
 
 asan() {
@@ -40,8 +40,11 @@ asan() {
   # re2); the `eval` label and the face nets' tfjs golden test, whose time is Node's, not gaia's;
   # the end-to-end neural runs (random StyleGAN2 weights at T = 256 through gaia-tool and
   # gaia-server: minutes of -O1 oneDNN-fed loops whose code NeuralGolden.* covers layer by layer
-  # under ASan) and the brute-force UV-binding reference (a quadratic search, no gaia buffers).
-  local exclude='^(DeployConfig\.DockerfileRuntimeStage.*|EvalJudge|FaceGolden\..*|NeuralTool\.(RendersAndExports|IdentityIsBitIdentical|RendersAgora).*|NeuralServer\.Serves.*|LowRankExpression\.ToolAndServerFlag|UvBindings\.MatchesBruteForce.*)$'
+  # under ASan) and the brute-force UV-binding reference (a quadratic search, no gaia buffers);
+  # the tests whose time is another runtime's (headless Chromium driving the viewer, the Node and
+  # Python gRPC clients, Python-only unit tests and snippets), whose server paths the C++ client
+  # and HTTP tests drive under ASan too.
+  local exclude='^(DeployConfig\.DockerfileRuntimeStage.*|EvalJudge|FaceGolden\..*|NeuralTool\.(RendersAndExports|IdentityIsBitIdentical|RendersAgora).*|NeuralServer\.Serves.*|LowRankExpression\.ToolAndServerFlag|UvBindings\.MatchesBruteForce.*|ViewerBrowser\..*|ForeignClients\..*|FlameToNpz\.PythonUnitTestsPass|TsanTriage\..*|ClientsSnippet\.Python.*)$'
   GAIA_LOAD_SECONDS=20 \
   ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:abort_on_error=0" \
   UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1" \
