@@ -58,8 +58,8 @@ gaia_fuzz_link(fuzz_track_npz)
 # common/flame_frame.
 add_executable(fuzz_request request_fuzz.cc ${PROJECT_SOURCE_DIR}/server/proto_convert.cc
                ${PROJECT_SOURCE_DIR}/common/flame_frame.cc ${PROJECT_SOURCE_DIR}/core/generator/generator.cc
-               ${PROJECT_SOURCE_DIR}/core/head/face_anchors.cc)
-target_link_libraries(fuzz_request PRIVATE gaia_proto)
+               ${PROJECT_SOURCE_DIR}/core/head/face_anchors.cc ${PROJECT_SOURCE_DIR}/server/identity_id.cc)
+target_link_libraries(fuzz_request PRIVATE gaia_proto OpenSSL::Crypto)
 gaia_fuzz_link(fuzz_request)
 
 # Raw Gaussian buffers (GAUSSIANS_F32/F16 and GAUSSIANS_Q): static parts and frames.
