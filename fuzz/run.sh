@@ -3,7 +3,7 @@
 # corpus (fuzz/corpus/TARGET, read only; new inputs go to build/fuzz/work/TARGET). Fails on the
 # first crash, leak, sanitizer report or error without a message (the input is saved as
 # build/fuzz/artifacts/TARGET-crash-*). Prints executions and time per target.
-#   fuzz/run.sh [RUNS_PER_TARGET]   (default 200000: 16 targets, 3.2M executions)
+#   fuzz/run.sh [RUNS_PER_TARGET]   (default 200000: 14 targets, 2.8M executions)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-200000}

@@ -29,6 +29,7 @@ class ByteReader {
     return true;
   }
   bool GetFloats(float* v, size_t n) {
+    if (n == 0) return true;  // v may be null then (an empty vector's data())
     if (n > (bytes_.size() - pos_) / sizeof(float)) return false;
     std::memcpy(v, bytes_.data() + pos_, n * sizeof(float));
     pos_ += n * sizeof(float);
