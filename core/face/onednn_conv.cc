@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/face/nn_reference.h"
+#include "core/util/onednn_engine.h"
 #include "dnnl.hpp"
 
 namespace gaia {
@@ -15,11 +16,6 @@ namespace {
 using dnnl::memory;
 using tag = dnnl::memory::format_tag;
 using dt = dnnl::memory::data_type;
-
-const dnnl::engine& CpuEngine() {
-  static const dnnl::engine* engine = new dnnl::engine(dnnl::engine::kind::cpu, 0);
-  return *engine;
-}
 
 dnnl::primitive_attr Attributes(Activation activation) {
   dnnl::post_ops ops;
@@ -55,7 +51,7 @@ struct OneDnnConv::Impl {
 OneDnnConv::OneDnnConv(const ConvGeometry& g, std::span<const float> filters, std::span<const float> bias,
                        Activation activation)
     : geometry_(g), impl_(std::make_unique<Impl>()) {
-  const dnnl::engine& eng = CpuEngine();
+  const dnnl::engine& eng = OneDnnCpuEngine();
   const SamePadding py = SamePaddingFor(g.in_height, g.kernel, g.stride);
   const SamePadding px = SamePaddingFor(g.in_width, g.kernel, g.stride);
   impl_->src_md = memory::desc({1, g.in_channels, g.in_height, g.in_width}, dt::f32, tag::nhwc);
@@ -87,7 +83,7 @@ int OneDnnConv::out_height() const { return SamePaddingFor(geometry_.in_height, 
 int OneDnnConv::out_width() const { return SamePaddingFor(geometry_.in_width, geometry_.kernel, geometry_.stride).out; }
 
 void OneDnnConv::Run(const float* x, float* y) const {
-  const dnnl::engine& eng = CpuEngine();
+  const dnnl::engine& eng = OneDnnCpuEngine();
   const std::unique_ptr<uint8_t[]> scratch(new uint8_t[std::max<size_t>(impl_->scratch_md.get_size(), 1)]);
   memory src(impl_->src_md, eng, const_cast<float*>(x));
   memory dst(impl_->dst_md, eng, y);

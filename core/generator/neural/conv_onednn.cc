@@ -2,6 +2,7 @@
 
 #include <unordered_map>
 
+#include "core/util/onednn_engine.h"
 #include "dnnl.hpp"
 
 namespace gaia {
@@ -11,15 +12,10 @@ using dnnl::memory;
 using tag = dnnl::memory::format_tag;
 using dt = dnnl::memory::data_type;
 
-const dnnl::engine& CpuEngine() {
-  static const dnnl::engine* engine = new dnnl::engine(dnnl::engine::kind::cpu, 0);
-  return *engine;
-}
-
 class OneDnnConv : public ConvExecutor {
  public:
-  explicit OneDnnConv(const ConvShape& s) : stream_(CpuEngine()) {
-    const dnnl::engine& eng = CpuEngine();
+  explicit OneDnnConv(const ConvShape& s) : stream_(OneDnnCpuEngine()) {
+    const dnnl::engine& eng = OneDnnCpuEngine();
     const memory::desc src_md({1, s.cin, s.h, s.w}, dt::f32, tag::nhwc);
     const memory::desc dst_md({1, s.cout, s.out_h(), s.out_w()}, dt::f32, tag::nhwc);
     const memory::desc any_weights({s.cout, s.cin, 3, 3}, dt::f32, tag::any);
