@@ -97,6 +97,30 @@ SERIALIZED_SLICE_SENT = race(
     "    #0 operator new[](unsigned long) ../../../../src/libsanitizer/x.cpp:89 (libtsan.so.2+0x8)\n"
     "    #1 grpc_slice_malloc_large <null> (libgrpc.so.29+0x4d3e0c)",
     EXECUTOR + GRPC_THREAD.format(n=16))
+# The auth processor made on main (its allocation is TSan's "write") and locked by a gRPC thread
+# that gRPC handed it to (CI, 2026-12-18); the same allocation raced by gaia's executor is a
+# publication TSan would have seen, so a finding.
+ALLOCATION = "\n".join([
+    "    #0 operator new(unsigned long) ../../../../src/libsanitizer/tsan/tsan_new_delete.cpp:64 (libtsan.so.2+0x8)",
+    frame(1, "std::shared_ptr<gaia::TokenAuthProcessor> std::make_shared<gaia::TokenAuthProcessor>()",
+          "<null>"),
+    frame(2, "ServerCredentialsFor", ROOT + "server/server_main.cc:138")])
+LOCKED_ON_A_THREAD = "\n".join([
+    "    #0 pthread_mutex_lock ../../../../src/libsanitizer/x.inc:4324 (libtsan.so.2+0x558e1)",
+    frame(1, "std::mutex::lock()", "/usr/include/c++/12/bits/std_mutex.h:100"),
+    frame(2, "gaia::TokenAuthProcessor::Accepts(std::basic_string_view<char>) const", ROOT + "server/token_auth.cc:46")])
+MADE_THEN_HANDED_TO_GRPC = f"""WARNING: ThreadSanitizer: data race (pid=1)
+  Atomic read of size 1 at 0x7b1c by thread T8:
+{LOCKED_ON_A_THREAD}
+
+  Previous write of size 8 at 0x7b1c by main thread:
+{ALLOCATION}
+
+{GRPC_THREAD.format(n=8)}
+SUMMARY: ThreadSanitizer: data race
+"""
+MADE_THEN_RACED_BY_THE_EXECUTOR = race(LOCKED_ON_A_THREAD, ALLOCATION, EXECUTOR).replace(
+    "by thread T16", "by main thread")
 # MISSING_LOCK as a ccache-built tree records it: paths relative to the build directory.
 MISSING_LOCK_RELATIVE = MISSING_LOCK.replace(ROOT + "server/", "../../server/")
 LOCK_ORDER = f"""WARNING: ThreadSanitizer: lock-order-inversion (potential deadlock) (pid=1)
@@ -145,6 +169,10 @@ class TriageTest(unittest.TestCase):
         self.assertTrue(self.judge(GAIA_WRITES_AFTER_HANDOFF))
         self.assertTrue(self.judge(GAIA_BUFFER_SENT))
         self.assertTrue(self.judge(GAIA_WRITES_AFTER_HANDOFF.replace(SENDMSG, INSIDE_GRPC_COPY)))
+
+    def test_an_object_gaia_made_and_handed_to_grpc_is_not(self):
+        self.assertFalse(self.judge(MADE_THEN_HANDED_TO_GRPC))
+        self.assertTrue(self.judge(MADE_THEN_RACED_BY_THE_EXECUTOR))
 
     def test_grpc_sending_what_its_serializer_wrote_is_not(self):
         self.assertFalse(self.judge(SERIALIZED_SLICE_SENT))

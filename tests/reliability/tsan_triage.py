@@ -18,7 +18,12 @@ frame is gaia's. A data race in which gRPC's socket I/O reads bytes it was hande
 tcp_send, memcpy in grpc_slice_copy) is a FINDING when the other access is gaia's hand-written
 code or gaia's hand-written code allocated the memory: gaia kept writing a buffer after handing it
 to gRPC (tsan.supp no longer hides these; the bytes gRPC sends are otherwise in slices it
-allocated and protobuf filled). Everything else is counted, grouped by the owning frames, and
+allocated and protobuf filled). A data race whose access on gaia's thread is the allocation of
+the memory (operator new or malloc the first frame of its stack) and whose other access is on a
+gRPC thread is a hand-off: gaia made the object (the auth processor, a reactor) and handed it to
+gRPC, whose queues TSan cannot see; had gaia published it through its own threads, TSan would see
+that synchronisation, and a plain pointer handed over unsynchronised is a race of its own on the
+pointer. Everything else is counted, grouped by the owning frames, and
 summarised. Not covered: a race between two gRPC threads both running gaia callbacks (gRPC
 serialises a reactor's callbacks, through the synchronisation TSan cannot see).
 
@@ -39,6 +44,7 @@ THREAD = re.compile(r"^  Thread (?P<thread>T\d+) .*created by")
 LOCATION = re.compile(r"^  Location is heap block")
 # gRPC reading bytes it was handed: sending them on a socket, copying them between slices.
 GRPC_IO = ("tcp_send", "grpc_slice_copy")
+ALLOCATORS = ("operator new", "malloc", "calloc", "realloc", "posix_memalign", "aligned_alloc")
 PASS_THROUGH = ("/usr/include/c++/", "/usr/include/x86_64-linux-gnu/c++/", "/usr/include/absl/", "libsanitizer/",
                 "libtsan.so")
 
@@ -101,6 +107,11 @@ def gaia_buffer_in_grpc_io(all_stacks, root):
     return hand_written(owner(other), root) or any(hand_written(owner(a), root) for a in allocations)
 
 
+def allocation(frames):
+    """Whether an access stack is the allocation of the memory (TSan counts it as a write)."""
+    return bool(frames) and frames[0]["function"].startswith(ALLOCATORS)
+
+
 def judge(report, root, build_dir=None):
     """(is_finding, group name) for one report."""
     kind = re.search(r"WARNING: ThreadSanitizer: (.*?) \(pid", report)
@@ -114,9 +125,13 @@ def judge(report, root, build_dir=None):
     gaia_threads = {"main thread"} | {
         "thread " + THREAD.match(h).group("thread")
         for h, frames in all_stacks if THREAD.match(h) and in_repo(owner(frames), root)}
-    accesses = [(ACCESS.match(h).group("thread"), owner(frames)) for h, frames in all_stacks if ACCESS.match(h)]
+    raced = [(ACCESS.match(h).group("thread"), frames) for h, frames in all_stacks if ACCESS.match(h)]
+    accesses = [(t, owner(frames)) for t, frames in raced]
+    made_then_handed_to_grpc = any(allocation(frames) for _, frames in raced) and not all(
+        t in gaia_threads for t, _ in raced)
     hit = (len(accesses) == 2 and all(hand_written(o, root) for _, o in accesses) and
-           any(t in gaia_threads for t, _ in accesses)) or gaia_buffer_in_grpc_io(all_stacks, root)
+           any(t in gaia_threads for t, _ in accesses) and not made_then_handed_to_grpc) or \
+        gaia_buffer_in_grpc_io(all_stacks, root)
     names = sorted({(o["function"] if o["function"] != "<null>" else o["module"].split("+")[0])
                     for _, o in accesses if o})
     return hit, "data race: " + " / ".join(names)
