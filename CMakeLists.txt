@@ -22,6 +22,10 @@ option(GAIA_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OF
 # its neighbours. Names in anonymous namespaces must therefore be unique within a library.
 # Release builds compile file by file (their floats, which identity ids pin, depend on inlining).
 option(GAIA_UNITY_LIBRARIES "Unity-build the libraries and programs (not tests, fuzz, bench)" OFF)
+# The test files, eight to a unity source in every preset (tests/CMakeLists.txt): two thirds of
+# a test file's compile time is headers and gtest/gRPC code its neighbours compile too. Turn it
+# off for a quicker edit-compile loop on one test file.
+option(GAIA_UNITY_TESTS "Unity-build gaia_tests" ON)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -51,7 +55,7 @@ add_subdirectory(common)
 add_subdirectory(tools)
 add_subdirectory(server)
 add_subdirectory(client)
-# Test, fuzz and benchmark files share helper names in their anonymous namespaces.
+# Fuzz and benchmark files share helper names in their anonymous namespaces.
 set(CMAKE_UNITY_BUILD OFF)
 
 if(GAIA_BUILD_TESTS)

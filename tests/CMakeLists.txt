@@ -5,6 +5,14 @@ file(GLOB_RECURSE GAIA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(gaia_tests ${GAIA_TEST_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/render/test_scenes.cc
                ${CMAKE_CURRENT_SOURCE_DIR}/allocation_counter.cc)
 target_include_directories(gaia_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# A test file keeps its helpers in `namespace GAIA_TEST_FILE`: a name unique to the file in a
+# unity build (eight files share a translation unit), empty (an anonymous namespace) otherwise.
+# The scenes and the counting operator new are shared by every file and compile alone.
+set_target_properties(gaia_tests PROPERTIES UNITY_BUILD ${GAIA_UNITY_TESTS} UNITY_BUILD_UNIQUE_ID GAIA_TEST_FILE)
+if(NOT GAIA_UNITY_TESTS)
+  target_compile_definitions(gaia_tests PRIVATE GAIA_TEST_FILE=)
+endif()
+set_source_files_properties(render/test_scenes.cc allocation_counter.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(gaia_tests PRIVATE gaia_core gaia_common gaia_tool_lib GTest::gtest GTest::gtest_main
                       GTest::gmock gaia_warnings)
 target_compile_definitions(gaia_tests PRIVATE

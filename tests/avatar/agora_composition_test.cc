@@ -27,7 +27,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 std::string RunGolden(const std::filesystem::path& dir) {
   const CommandResult r = RunCommand(std::string("OMP_NUM_THREADS=2 ") + GAIA_PYTHON,

@@ -15,7 +15,7 @@
 #include "tests/avatar/avatar_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 enum class Head { kProcedural, kSyntheticFlame };
 

@@ -9,7 +9,7 @@
 #include "tests/avatar/avatar_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(Lift, TemplateGaussiansMatchTheReference) {
   const TestPipeline p = MakePipeline(ProceduralHeadShared(), 64, 6);

@@ -8,7 +8,7 @@
 #include "tests/avatar/avatar_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(Skin, MatchesTheReferenceOnTheSameTemplate) {
   for (const auto& head : {ProceduralHeadShared(), SyntheticFlameHead()}) {

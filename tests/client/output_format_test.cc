@@ -6,7 +6,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia::client {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(ClientOutputFormat, NamesMapToTheWireAndTheFiles) {
   for (const std::string& name : OutputFormatNames()) {

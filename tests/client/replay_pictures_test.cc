@@ -14,7 +14,7 @@
 #include "tests/test_util.h"
 
 namespace gaia::client {
-namespace {
+namespace GAIA_TEST_FILE {
 
 std::string ReadBytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

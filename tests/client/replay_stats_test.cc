@@ -4,7 +4,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia::client {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(ClientStats, PercentilesInterpolateBetweenClosestRanksLikeNumpy) {
   // np.percentile([15, 20, 35, 40, 50], [0, 30, 40, 50, 95, 99, 100])

@@ -10,7 +10,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia::client {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 

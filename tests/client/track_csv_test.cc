@@ -9,7 +9,7 @@
 #include "tests/test_util.h"
 
 namespace gaia::client {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 

@@ -8,7 +8,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(ForeignClients, PythonGrpcCreatesAnIdentityAndStreams) {
   auto server = ServerProcess::Start({"--uv-resolution", "32"});

@@ -11,7 +11,7 @@
 #include "tests/test_util.h"
 
 namespace gaia::client {
-namespace {
+namespace GAIA_TEST_FILE {
 
 // Frames where both eyelids start closing past half way, as (first frame of each closure).
 std::vector<int> BlinkStarts(const FlameTrack& track) {

@@ -8,7 +8,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(ClientFrameMessage, CarriesEveryFieldAndEyelidsOnlyWhenDriven) {
   FlameParams p;

@@ -14,7 +14,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 namespace fs = std::filesystem;
 

@@ -15,7 +15,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 void Store(const Eigen::Quaternionf& q, float* out) {
   out[0] = q.w();

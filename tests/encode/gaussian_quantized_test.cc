@@ -24,7 +24,7 @@
 #include "tests/avatar/avatar_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 
@@ -160,7 +160,9 @@ TEST(GaussianQuantized, EveryFieldRoundTripsWithinItsStep) {
       const float quantization = dynamic[g] ? sh_step[i] / 2 * 1.01f * (i < 3 ? 1.0f : std::sqrt(3.0f)) : 0.0f;
       const float turn = i < 3 ? 0.0f : 1.2e-2f * 1.5f * std::sqrt(3.0f);
       ASSERT_NEAR(out.sh[12 * g + i], s.frame.sh[12 * g + i], quantization + turn + 1e-6f) << g << " sh " << i;
-      if (!dynamic[g] && i < 3) ASSERT_EQ(out.sh[12 * g + i], s.frame.sh[12 * g + i]) << g;
+      if (!dynamic[g] && i < 3) {
+        ASSERT_EQ(out.sh[12 * g + i], s.frame.sh[12 * g + i]) << g;
+      }
     }
   }
 }

@@ -10,7 +10,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 // A random increasing subset of a T×T grid.
 std::vector<int> RandomTexels(int t, double keep, SplitMix64& rng) {

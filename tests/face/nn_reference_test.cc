@@ -8,7 +8,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 FeatureMap RandomMap(int h, int w, int c, uint64_t seed) {
   SplitMix64 rng(seed);

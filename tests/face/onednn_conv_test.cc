@@ -13,7 +13,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 std::vector<float> Random(size_t n, uint64_t seed, double scale) {
   SplitMix64 rng(seed);

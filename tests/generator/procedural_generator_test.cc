@@ -14,7 +14,7 @@
 #include "tests/avatar/avatar_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(ProceduralGenerator, SameSpecRegeneratesBitIdenticallyAndSeedsDiffer) {
   const TestPipeline a = MakePipeline(ProceduralHeadShared(), 64, 42, 1);

@@ -7,7 +7,7 @@
 #include "tests/uv/uv_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(FaceAnchors, ProceduralHeadLandmarksSitWhereAFaceHasThem) {
   const auto head = ProceduralHeadShared();

@@ -4,7 +4,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 

@@ -35,7 +35,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr double kTolerance = 1e-5;
 constexpr int kV = 5023;

@@ -9,7 +9,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 FlameParams RandomParams(SplitMix64& rng, int n_shape, int n_expr, double pose_scale) {
   FlameParams p;

@@ -11,7 +11,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 

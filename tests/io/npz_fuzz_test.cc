@@ -25,7 +25,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 HeadModel SmallModel() {
   constexpr int kV = 6;
@@ -180,7 +180,9 @@ TEST(NpzFuzzTest, MutatedArchivesNeverCrashNorLoadAsOtherData) {
         ++truncated;
         EXPECT_FALSE(model.has_value()) << "a " << mutated.size() << "-byte prefix of the archive loaded";
       }
-      if (model) EXPECT_TRUE(ModelBytes(*model) == original_bytes) << "mutation " << i << " loaded as other data";
+      if (model) {
+        EXPECT_TRUE(ModelBytes(*model) == original_bytes) << "mutation " << i << " loaded as other data";
+      }
     }
     EXPECT_GT(truncated, kIterations / 8);
     EXPECT_GT(tally.rejected_by_zip + tally.rejected_by_model, kIterations / 2);

@@ -31,7 +31,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = M_PI / 180.0;

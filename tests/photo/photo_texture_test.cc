@@ -18,7 +18,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr double kDeg = M_PI / 180.0;
 

@@ -16,7 +16,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(Faults, ClientKilledMidStreamLeavesOtherStreamsAndTheServerServing) {
   auto server = ServerProcess::Start({"--uv-resolution", "64", "--threads", "2", "--metrics-port", "0"});

@@ -24,7 +24,7 @@
 #include "tests/server/server_process.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using Clock = std::chrono::steady_clock;
 

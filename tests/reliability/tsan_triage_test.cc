@@ -7,7 +7,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(TsanTriage, PythonUnitTestsPass) {
   const CommandResult r = RunCommand(GAIA_PYTHON, std::string(GAIA_SOURCE_DIR) + "/tests/reliability/test_tsan_triage.py");

@@ -9,7 +9,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 

@@ -9,7 +9,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia::render_internal {
-namespace {
+namespace GAIA_TEST_FILE {
 
 std::vector<SortItem> RandomItems(int n, int key_bits, int distinct, uint64_t seed) {
   SplitMix64 rng(seed);

@@ -29,7 +29,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 // splatting.md §1.2 item 9.
 constexpr double kC0 = 0.28209479177387814;

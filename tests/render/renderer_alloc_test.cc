@@ -6,7 +6,7 @@
 #include "tests/render/test_scenes.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(RendererAllocations, SteadyStateFramesAllocateNothing) {
   const GaussianCloud cloud = HeadShellScene(20000);

@@ -23,7 +23,7 @@
 #include "tests/render/test_scenes.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr float kTolerance = 2e-4f;
 constexpr float kTieBound = 0.02f;

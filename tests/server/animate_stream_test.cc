@@ -21,7 +21,7 @@
 #include "tests/allocation_counter.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr auto kPatience = std::chrono::seconds(120);  // liveness only, not a speed bound
 

@@ -12,7 +12,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 std::string ReadText(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -99,7 +99,7 @@ TEST(AuthIntegration, BadTlsAndTokenFlagsAreRefused) {
 }  // namespace gaia
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(AuthIntegration, PerClientStreamLimitCountsByToken) {
   const auto dir = ScratchDir();

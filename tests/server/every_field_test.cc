@@ -20,7 +20,7 @@
 #include "tests/server/server_process.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr int kUv = 64;
 constexpr int kExprDim = 12;

@@ -26,7 +26,7 @@
 #include <OpenImageIO/imageio.h>
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr int kUv = 64;
 constexpr int kWidth = 160;
@@ -159,7 +159,9 @@ TEST(GaussianConsistency, DecodedBuffersOfATurnedHeadRenderToTheServersPng) {
     }
     const PixelDifference control = Compare(RenderToBytes(world_fixed), png);
     // (The jaw alone turns mostly face-masked Gaussians, whose SH every format always carried.)
-    if (c.yaw != 0) EXPECT_GT(control.off_by_more, 20 * max_ties) << "the frame must turn band 1 visibly";
+    if (c.yaw != 0) {
+      EXPECT_GT(control.off_by_more, 20 * max_ties) << "the frame must turn band 1 visibly";
+    }
   }
 }
 

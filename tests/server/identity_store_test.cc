@@ -11,7 +11,7 @@
 #include "tests/uv/uv_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 ServerIdentitySpec Spec(uint64_t seed, std::vector<float> beta = {}) {
   ServerIdentitySpec s;

@@ -7,7 +7,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 v1::Frame FrameWith(const std::string& payload, uint64_t sequence) {
   v1::Frame frame;

@@ -10,7 +10,7 @@
 #include "tests/uv/uv_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 ServerLimits Limits() { return ServerLimits{300, 100, 512, 2048, {"procedural"}}; }
 

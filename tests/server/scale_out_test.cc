@@ -14,7 +14,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 int FreePort() {
   const std::string path = std::string(GAIA_TEST_TMPDIR) + "/port." + std::to_string(getpid()) + ".py";

@@ -14,7 +14,7 @@
 #include "tests/server/server_process.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr int kUv = 64;
 // PSNR of a quality-90 (the default) JPEG frame against the exact pixels: measured 40.4 dB on

@@ -16,7 +16,7 @@
 #include "tests/uv/uv_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 
@@ -448,7 +448,7 @@ TEST(ServerIntegration, SigtermDrainsOpenStreamsAndExitsZero) {
 }  // namespace gaia
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 TEST(ServerIntegration, HealthcheckBinaryExitCodes) {
   auto server = ServerProcess::Start(BaseArgs());
@@ -465,7 +465,7 @@ TEST(ServerIntegration, HealthcheckBinaryExitCodes) {
 }  // namespace gaia
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 // Runs a Python snippet with /usr/bin/python3 and returns its stdout.
 std::string Python(const std::string& code) {

@@ -15,7 +15,7 @@
 #include "tools/image_io.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 

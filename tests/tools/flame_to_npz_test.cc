@@ -21,7 +21,7 @@
 #include "gtest/gtest.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 std::string ReadTextFile(const std::string& path) {
   std::ifstream in(path);

@@ -20,7 +20,7 @@
 #include "tools/render_ply_command.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
 

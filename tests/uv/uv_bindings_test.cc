@@ -17,7 +17,7 @@
 #include "tests/uv/uv_test_support.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 int RunReference(const std::string& args) {
   const std::string cmd = absl::StrFormat("\"%s\" \"%s/tests/reference/uv_reference.py\" %s", GAIA_PYTHON,

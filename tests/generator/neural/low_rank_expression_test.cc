@@ -35,7 +35,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr int kExprDim = 50;
 constexpr int kPsiDim = kExprDim + 5;

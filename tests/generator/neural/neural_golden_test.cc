@@ -51,7 +51,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 constexpr double kRelTolerance = 2e-5;
 // AgoraDisplacementFromHeadMatchesLbsShapedMesh compares with a float difference of positions.

@@ -16,7 +16,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 std::string RandomWeights(const std::filesystem::path& dir, const std::string& name, const std::string& args) {
   const std::string path = (dir / name).string();

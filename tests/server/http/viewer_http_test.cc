@@ -10,7 +10,7 @@
 #include "tests/test_util.h"
 
 namespace gaia {
-namespace {
+namespace GAIA_TEST_FILE {
 
 namespace http = boost::beast::http;
 using nlohmann::json;
