@@ -43,8 +43,9 @@ asan() {
   # under ASan) and the brute-force UV-binding reference (a quadratic search, no gaia buffers);
   # the tests whose time is another runtime's (headless Chromium driving the viewer, the Node and
   # Python gRPC clients, Python-only unit tests and snippets), whose server paths the C++ client
-  # and HTTP tests drive under ASan too.
-  local exclude='^(DeployConfig\.DockerfileRuntimeStage.*|EvalJudge|FaceGolden\..*|NeuralTool\.(RendersAndExports|IdentityIsBitIdentical|RendersAgora).*|NeuralServer\.Serves.*|LowRankExpression\.ToolAndServerFlag|UvBindings\.MatchesBruteForce.*|ViewerBrowser\..*|ForeignClients\..*|FlameToNpz\.PythonUnitTestsPass|TsanTriage\..*|ClientsSnippet\.Python.*)$'
+  # and HTTP tests drive under ASan too; the photo fit's accuracy over 21 rendered views (Ceres at
+  # -O1 for minutes), whose fit FitLandmarks.* and PhotoIntegration.* run under ASan.
+  local exclude='^(DeployConfig\.DockerfileRuntimeStage.*|EvalJudge|FaceGolden\..*|NeuralTool\.(RendersAndExports|IdentityIsBitIdentical|RendersAgora).*|NeuralServer\.Serves.*|LowRankExpression\.ToolAndServerFlag|UvBindings\.MatchesBruteForce.*|ViewerBrowser\..*|ForeignClients\..*|FlameToNpz\.PythonUnitTestsPass|TsanTriage\..*|ClientsSnippet\.Python.*|LandmarkFitRender\.FittedViewOfRenders)$'
   GAIA_LOAD_SECONDS=20 \
   ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:abort_on_error=0" \
   UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1" \
