@@ -30,8 +30,8 @@ struct ImageEncoding {
   ImageFormat format = ImageFormat::kJpeg;
   int jpeg_quality = 90;                                   // 1..100
   std::string digital_source_type = kDigitalSourceAlgorithmic;
-  std::string identity_id;
-  std::string model_fingerprint;
+  std::string identity_id{};
+  std::string model_fingerprint{};
   bool from_photo = false;  // the identity derives from a user's photo (gaia:DerivedFromPhoto="true")
 };
 

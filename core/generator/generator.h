@@ -37,8 +37,8 @@ std::array<float, 25> FrontalCameraLabel();
 
 struct IdentitySpec {
   uint64_t seed = 0;               // used when z is empty
-  std::vector<float> z;            // explicit latent; its length is the generator's z_dim
-  std::vector<float> beta;         // FLAME shape β (≤ the head's n_shape; zero-padded)
+  std::vector<float> z{};          // explicit latent; its length is the generator's z_dim
+  std::vector<float> beta{};       // FLAME shape β (≤ the head's n_shape; zero-padded)
   std::array<float, 25> camera = FrontalCameraLabel();  // π, the mapping's camera conditioning
   float truncation = 0.7f;         // ψ_trunc: w = lerp(w_avg, w, truncation)
   // true: β = the seed's drawn shape + the spec's β (a seed identity). false: β is the spec's
