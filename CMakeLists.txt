@@ -17,11 +17,11 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
 option(GAIA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GAIA_BUILD_BENCH "Build the Google Benchmark suites" ON)
 option(GAIA_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
-# The sanitizer presets (debug, tsan) compile each library and program as a few unity sources:
-# CI builds them from scratch, and most of a file's compile time is the headers it shares with
-# its neighbours. Names in anonymous namespaces must therefore be unique within a library.
-# Release builds compile file by file (their floats, which identity ids pin, depend on inlining).
-option(GAIA_UNITY_LIBRARIES "Unity-build the libraries and programs (not tests, fuzz, bench)" OFF)
+# The sanitizer presets (debug, tsan) compile each core library as a few unity sources: CI builds
+# them from scratch, and most of a file's compile time is the headers it shares with its
+# neighbours. Names in anonymous namespaces must therefore be unique within a library. Release
+# builds compile core file by file (its floats, which identity ids pin, depend on inlining).
+option(GAIA_UNITY_LIBRARIES "Unity-build core's libraries (the programs' always are; not fuzz, bench)" OFF)
 # The test files, eight to a unity source in every preset (tests/CMakeLists.txt): two thirds of
 # a test file's compile time is headers and gtest/gRPC code its neighbours compile too. Turn it
 # off for a quicker edit-compile loop on one test file.
@@ -50,6 +50,9 @@ target_compile_options(gaia_arch INTERFACE ${GAIA_ARCH_FLAGS})
 
 set(CMAKE_UNITY_BUILD ${GAIA_UNITY_LIBRARIES})
 add_subdirectory(core)
+# The programs' own code (transport, flags, files, previews) pins no identity's floats: unity
+# sources in every preset (most of a server or client file's compile time is gRPC's headers).
+set(CMAKE_UNITY_BUILD ON)
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(tools)

@@ -13,6 +13,11 @@ if(NOT GAIA_UNITY_TESTS)
   target_compile_definitions(gaia_tests PRIVATE GAIA_TEST_FILE=)
 endif()
 set_source_files_properties(render/test_scenes.cc allocation_counter.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# Under ASan (debug preset) the test code itself compiles at -O0, a third faster than -O1; the
+# code under test keeps the preset's -O1.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  target_compile_options(gaia_tests PRIVATE -O0)
+endif()
 target_link_libraries(gaia_tests PRIVATE gaia_core gaia_common gaia_tool_lib GTest::gtest GTest::gtest_main
                       GTest::gmock gaia_warnings)
 target_compile_definitions(gaia_tests PRIVATE
