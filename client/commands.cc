@@ -17,9 +17,11 @@ std::string UsageText() {
       [--policy latest|lossless] [--contact-sheet FILE.png] [--gif FILE.gif]
       [--streams N --duration S]
   gaia-client make-demo-track OUT.npz [--seconds 6] [--fps 25]
+  gaia-client track FRAMES_DIR --out TRACK.npz [--face-models DIR] [--head-model procedural|FILE.npz]
 
 --server defaults to 127.0.0.1:50051. TRACK is a .npz (VHAP/GaussianAvatars names), .jsonl or
-.csv FLAME track. Exit status: 0 done, 1 failed, 2 usage error.
+.csv FLAME track. track fits the face in each image of FRAMES_DIR (.png, .jpg, .jpeg; in
+natural name order) on this machine and writes a TRACK that replay plays. Exit status: 0 done, 1 failed, 2 usage error.
 )";
 }
 
@@ -31,9 +33,10 @@ absl::StatusOr<CommandAction> PrepareCommand(const CommandLine& line) {
   if (command == "render") return PrepareRender(line);
   if (command == "replay") return PrepareReplay(line);
   if (command == "make-demo-track") return PrepareMakeDemoTrack(line);
+  if (command == "track") return PrepareTrack(line);
   return absl::InvalidArgumentError(absl::StrFormat(
-      "unknown command '%s' (expected create-identity, list, info, render, replay or "
-      "make-demo-track)",
+      "unknown command '%s' (expected create-identity, list, info, render, replay, "
+      "make-demo-track or track)",
       command));
 }
 

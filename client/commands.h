@@ -24,7 +24,7 @@ inline constexpr char kDefaultServer[] = "127.0.0.1:50051";
 // The usage text (all commands and flags).
 std::string UsageText();
 
-// Dispatches on line.command(): create-identity, list, info, render, replay, make-demo-track.
+// Dispatches on line.command(): create-identity, list, info, render, replay, make-demo-track, track.
 absl::StatusOr<CommandAction> PrepareCommand(const CommandLine& line);
 
 // create-identity [--seed S] [--shape v1,v2,... | --photo FILE]: prints the identity id (--photo:
@@ -42,5 +42,9 @@ absl::StatusOr<CommandAction> PrepareRender(const CommandLine& line);
 absl::StatusOr<CommandAction> PrepareReplay(const CommandLine& line);
 // make-demo-track OUT.npz [--seconds 6] [--fps 25]
 absl::StatusOr<CommandAction> PrepareMakeDemoTrack(const CommandLine& line);
+// track FRAMES_DIR --out TRACK.npz [--face-models DIR] [--head-model procedural|FILE.npz]: the
+// face in each image of FRAMES_DIR (.png/.jpg/.jpeg, natural name order) fitted in sequence
+// (core/photo/photo_track.h), written as a track replay plays; runs locally, no server.
+absl::StatusOr<CommandAction> PrepareTrack(const CommandLine& line);
 
 }  // namespace gaia::client

@@ -16,8 +16,8 @@ absl::Status Prefixed(const std::string& field, const absl::Status& status) {
 
 }  // namespace
 
-absl::StatusOr<PhotoFit> FitPhoto(const FaceModels& models, const HeadModel& head, std::span<const uint8_t> bytes,
-                                  const std::string& field, const LandmarkFitOptions& options) {
+absl::StatusOr<PhotoFit> FindPhotoFace(const FaceModels& models, std::span<const uint8_t> bytes,
+                                       const std::string& field) {
   PhotoFit out;
   absl::StatusOr<Rgb8Image> image = DecodeImage(bytes);
   if (!image.ok()) return Prefixed(field, image.status());
@@ -31,7 +31,13 @@ absl::StatusOr<PhotoFit> FitPhoto(const FaceModels& models, const HeadModel& hea
                                                       static_cast<int>(std::floor(side)), kMinFaceSidePx));
   }
   out.face = *face;
-  absl::StatusOr<LandmarkFit> fit = FitLandmarks(head, face->landmarks, out.image.width, out.image.height, options);
+  return out;
+}
+
+absl::StatusOr<PhotoFit> FitPhoto(const FaceModels& models, const HeadModel& head, std::span<const uint8_t> bytes,
+                                  const std::string& field, const LandmarkFitOptions& options) {
+  ASSIGN_OR_RETURN(PhotoFit out, FindPhotoFace(models, bytes, field));
+  absl::StatusOr<LandmarkFit> fit = FitLandmarks(head, out.face.landmarks, out.image.width, out.image.height, options);
   if (!fit.ok()) return Prefixed(field, fit.status());
   out.fit = *std::move(fit);
   return out;

@@ -32,6 +32,11 @@ struct PhotoFit {
   LandmarkFit fit;
 };
 
+// FitPhoto's first half, also each frame of a track (photo_track.h): the photo decoded and its
+// largest face, which must be at least kMinFaceSidePx; `fit` is left default.
+absl::StatusOr<PhotoFit> FindPhotoFace(const FaceModels& models, std::span<const uint8_t> bytes,
+                                       const std::string& field = "photo");
+
 absl::StatusOr<PhotoFit> FitPhoto(const FaceModels& models, const HeadModel& head, std::span<const uint8_t> bytes,
                                   const std::string& field = "photo", const LandmarkFitOptions& options = {});
 

@@ -187,6 +187,43 @@ TEST(FitLandmarks, NegativeControlMirroredPhotoGivesTheOppositeYaw) {
   EXPECT_GT(std::abs(fit->view.yaw / kDeg - 20.0), 3.0);  // the 3° target would catch it
 }
 
+// Tracking on exact projections of a sequence (one head turning and opening its jaw): each frame
+// after the first starts at the one before with β and the focal length held; the view and jaw
+// follow to the default priors' bias. Negative control: a temporal weight of 100 pins ψ, jaw and
+// eyelids to the frame before, and the jaw lags the truth.
+TEST(FitLandmarksNext, FollowsASequenceWithShapeAndFocalHeld) {
+  for (const double temporal_weight : {0.1, 100.0}) {
+    LandmarkFitOptions o;
+    o.contour_rounds = 0;
+    o.temporal_weight = temporal_weight;
+    FlameParams truth = RandomParams(40, 14, 14);
+    LandmarkFit first, previous;
+    double worst_yaw = 0, worst_jaw = 0;
+    for (int f = 0; f < 6; ++f) {
+      truth.jaw_pose[0] = static_cast<float>(0.06 * f);
+      const double yaw = 4.0 * f;
+      const Camera camera = OrbitCamera({.yaw = yaw * kDeg, .radius = 2.7, .target = Vec3d(0, 0.02, 0)}, 512, 512);
+      const Landmarks68 points = ProjectedLandmarks(truth, camera);
+      const absl::StatusOr<LandmarkFit> fit = f == 0 ? FitLandmarks(ProceduralHead(), points, 512, 512, o)
+                                                     : FitLandmarksNext(ProceduralHead(), points, previous, o);
+      ASSERT_TRUE(fit.ok()) << fit.status();
+      if (f == 0) first = *fit;
+      EXPECT_EQ(fit->params.shape, first.params.shape) << "frame " << f;
+      EXPECT_EQ(fit->camera.fx, first.camera.fx) << "frame " << f;
+      worst_yaw = std::max(worst_yaw, std::abs(fit->view.yaw / kDeg - yaw));
+      worst_jaw = std::max(worst_jaw, std::abs(double{fit->params.jaw_pose[0]} - truth.jaw_pose[0]));
+      previous = *fit;
+    }
+    std::printf("temporal weight %g: worst yaw error %.2f°, jaw error %.3f rad\n", temporal_weight, worst_yaw, worst_jaw);
+    if (temporal_weight < 1) {
+      EXPECT_LT(worst_yaw, 2.0);
+      EXPECT_LT(worst_jaw, 0.05);
+    } else {
+      EXPECT_GT(worst_jaw, 0.1);
+    }
+  }
+}
+
 TEST(FitLandmarks, RejectsBadInput) {
   const HeadModel& head = ProceduralHead();
   Landmarks68 points = ProjectedLandmarks(FlameParams{}, OrbitCamera({}, 256, 256));

@@ -44,8 +44,10 @@ asan() {
   # the tests whose time is another runtime's (headless Chromium driving the viewer, the Node and
   # Python gRPC clients, Python-only unit tests and snippets), whose server paths the C++ client
   # and HTTP tests drive under ASan too; the photo fit's accuracy over 21 rendered views (Ceres at
-  # -O1 for minutes), whose fit FitLandmarks.* and PhotoIntegration.* run under ASan.
-  local exclude='^(DeployConfig\.DockerfileRuntimeStage.*|EvalJudge|FaceGolden\..*|NeuralTool\.(RendersAndExports|IdentityIsBitIdentical|RendersAgora).*|NeuralServer\.Serves.*|LowRankExpression\.ToolAndServerFlag|UvBindings\.MatchesBruteForce.*|ViewerBrowser\..*|ForeignClients\..*|FlameToNpz\.PythonUnitTestsPass|TsanTriage\..*|ClientsSnippet\.Python.*|LandmarkFitRender\.FittedViewOfRenders)$'
+  # -O1 for minutes), whose fit FitLandmarks.* and PhotoIntegration.* run under ASan, and the
+  # trackers on rendered sequences (the same for tens of frames), whose per-frame fit
+  # FitLandmarksNext.* and whose command TrackCommand.BadFolders… run under ASan.
+  local exclude='^(DeployConfig\.DockerfileRuntimeStage.*|EvalJudge|FaceGolden\..*|NeuralTool\.(RendersAndExports|IdentityIsBitIdentical|RendersAgora).*|NeuralServer\.Serves.*|LowRankExpression\.ToolAndServerFlag|UvBindings\.MatchesBruteForce.*|ViewerBrowser\..*|ForeignClients\..*|FlameToNpz\.PythonUnitTestsPass|TsanTriage\..*|ClientsSnippet\.Python.*|LandmarkFitRender\.FittedViewOfRenders|LandmarkTrackRender\..*|TrackCommand\.Follows.*)$'
   GAIA_LOAD_SECONDS=20 \
   ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:abort_on_error=0" \
   UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1" \
