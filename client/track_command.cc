@@ -2,8 +2,8 @@
 // as an npz track that replay plays (docs/client.md, "Tracking images").
 #include <algorithm>
 #include <cctype>
-#include <cmath>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
