@@ -18,6 +18,7 @@
 #include "core/render/camera.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/correlation.h"
 #include "tests/test_util.h"
 
 namespace gaia {
@@ -26,21 +27,6 @@ namespace GAIA_TEST_FILE {
 namespace fs = std::filesystem;
 
 constexpr double kDeg = M_PI / 180.0;
-
-double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  double ma = 0, mb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    ma += a[i] / a.size();
-    mb += b[i] / b.size();
-  }
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return sab / std::sqrt(saa * sbb);
-}
 
 void WriteGreyPng(const fs::path& path) {
   const std::vector<float> grey(256 * 256 * 3, 0.5f);

@@ -3,7 +3,7 @@
 // closing and opening the eyes; face-api's landmarks of each frame are fitted with FitLandmarks
 // (first frame) and FitLandmarksNext (the rest, temporal smoothing), and the fitted jaw opening
 // and mean eyelid closure are correlated with the commanded ones. Measured: jaw r 0.998 (target
-// met); eyelids r −0.62 (not met: face-api hardly sees the rendered lids close, see below).
+// met); eyelids r −0.62, −0.77 on generator v3 (not met: face-api hardly sees the rendered lids close, see below).
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,29 +18,13 @@
 #include "core/photo/landmark_fit.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/correlation.h"
 #include "tests/test_util.h"
 
 namespace gaia {
 namespace GAIA_TEST_FILE {
 
 namespace fs = std::filesystem;
-
-double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  double ma = 0, mb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    ma += a[i];
-    mb += b[i];
-  }
-  ma /= a.size();
-  mb /= b.size();
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return sab / std::sqrt(saa * sbb);
-}
 
 TEST(LandmarkTrackRender, FollowsTheCommandedJawAndEyelids) {
   constexpr int kFrames = 24;
@@ -89,7 +73,7 @@ TEST(LandmarkTrackRender, FollowsTheCommandedJawAndEyelids) {
   const double r_opening = Pearson(eyes_fitted, eyes_detected);
   std::printf("Pearson r: jaw %.3f, eyelids %.3f; fitted vs detected eye opening %.3f\n", r_jaw, r_lid, r_opening);
   EXPECT_GE(r_jaw, 0.9);  // measured 0.998
-  // The eyelid target is NOT met (measured r = −0.62): on these renders face-api's eye opening
+  // The eyelid target is NOT met (measured r = −0.62; −0.77 on generator v3, 2026-12-18): on these renders face-api's eye opening
   // shrinks by only 5 % (10.6 → 10.1 px) at 0.9 closure, so there is almost nothing to track. What
   // the fit controls is that it follows the detector's eyes (measured 0.85 over the blink).
   EXPECT_GE(r_opening, 0.7);
