@@ -1,5 +1,5 @@
 // track: FLAME parameters from a folder of images of one face (core/photo/photo_track.h), written
-// as an npz track that replay plays (docs/client.md, "Tracking images").
+// as an npz track that replay plays (docs/client.md, "Commands": track).
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
