@@ -100,18 +100,21 @@ def gaussians_dynamic(n, d, dtype):  # GAIAGD01 version 2
     return b"GAIAGD01" + struct.pack("<4IQ", 2, dtype, n, d, 5) + struct.pack("<%d%s" % (len(values), fmt), *values)
 
 
-def gaussians_q_static(n, d, resolution, texel):  # GAIAQS01 version 2
-    return (b"GAIAQS01" + struct.pack("<5I", 2, n, 1, len(d), resolution) +
+def gaussians_q_static(n, d, resolution, texel):  # GAIAQS01 version 3
+    return (b"GAIAQS01" + struct.pack("<5I", 3, n, 1, len(d), resolution) +
             struct.pack("<%df" % (n * 20), *([1, 0, 0, 0] * n + [0.01] * 3 * n + [0.5] * n + [0.1] * 12 * n)) +
             struct.pack("<%dI" % len(d), *d) + struct.pack("<%dI" % n, *texel))
 
 
-def gaussians_q_frame(n, d):  # GAIAQD01 version 2: predicted 16-bit positions, smallest three, 8-bit channels
-    body = (bytes(range(6 * n)) + bytes(i % 4 for i in range(n)) + bytes(5 * i % 256 for i in range(6 * n)) +
-            bytes(7 * i % 256 for i in range(16 * d)))
-    ranges = [math.log(0.005)] * 3 + [0.1] + [-1] * 12 + [math.log(0.02)] * 3 + [0.9] + [1] * 12
-    return (b"GAIAQD01" + struct.pack("<3IQ", 2, n, d, 9) + struct.pack("<6f", -0.1, -0.1, -0.1, 0.1, 0.1, 0.1) +
-            struct.pack("<32f", *ranges) + struct.pack("<I", len(body)) + zstd(body))
+def gaussians_q_frame(n, d):  # GAIAQD01 version 3: escaped residual planes, 8-bit channel changes
+    # Channels 0, 3 and 4 coded (a step), the rest the identity's; two position residuals escaped.
+    steps = [0.01, 0, 0, 0.002, 0.004] + [0] * 11
+    planes = (bytes([255, 255] + list(range(2, 3 * n))) + bytes(i % 4 for i in range(n)) +
+              bytes(5 * i % 255 for i in range(3 * n)) + bytes(7 * i % 256 for i in range(3 * d)))
+    body = planes + struct.pack("<2H", 3, 700)
+    return (b"GAIAQD01" + struct.pack("<3IQ", 3, n, d, 9) + struct.pack("<6f", -0.1, -0.1, -0.1, 0.1, 0.1, 0.1) +
+            struct.pack("<16f", *steps) + bytes([127, 0, 0, 100, 200] + [0] * 11) + struct.pack("<I", len(body)) +
+            zstd(body))
 
 
 def tfjs_weights(groups):

@@ -39,7 +39,8 @@ absl::Status ProduceFrame(Executor& executor, StreamSession& s, const FlameParam
     const auto start = Clock::now();
     const std::vector<int>& dynamic = s.avatar->rig().expression_gaussians;
     if (s.output.format == v1::GAUSSIANS_Q) {
-      s.quantized.Encode(cloud, s.avatar->identity().lifted.rotations, QuantizedLayout(s), frame.sequence(), payload);
+      s.quantized.Encode(cloud, CanonicalOf(s.avatar->canonical()), CanonicalOf(s.avatar->identity().lifted),
+                         QuantizedLayout(s), frame.sequence(), payload, executor.pool());
     } else {
       EncodeGaussianDynamic(cloud, dynamic, frame.sequence(), DTypeOf(s.output.format), payload);
     }

@@ -56,6 +56,8 @@ class Avatar {
   const GaussianCloud& Animate(const FlameParams& frame);
 
   const GaussianCloud& cloud() const { return cloud_; }
+  // The last frame's Gaussians before skinning (G_T's attributes: SH in canonical axes).
+  const LiftedAttributes& canonical() const { return templ_.lifted; }
   const PosedHead& posed() const { return posed_; }
   const AvatarTimings& timings() const { return timings_; }
   const Identity& identity() const { return *identity_; }

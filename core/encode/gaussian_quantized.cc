@@ -1,5 +1,7 @@
 #include "core/encode/gaussian_quantized.h"
 
+// For ZSTD_c_literalCompressionMode (experimental in zstd 1.5; Debian 12 ships 1.5.4).
+#define ZSTD_STATIC_LINKING_ONLY
 #include <zstd.h>
 
 #include <algorithm>
@@ -19,19 +21,22 @@ namespace {
 
 constexpr char kQuantizedStaticMagic[8] = {'G', 'A', 'I', 'A', 'Q', 'S', '0', '1'};
 constexpr char kQuantizedFrameMagic[8] = {'G', 'A', 'I', 'A', 'Q', 'D', '0', '1'};
-constexpr uint32_t kVersion = 2;
+constexpr uint32_t kVersion = 3;
 constexpr int kShDegree = 1;
 constexpr int kShFloats = 12;
-// The dynamic Gaussians' 8-bit channels: log s (3), opacity, SH (12).
+// The dynamic Gaussians' 8-bit channels, each a change from the identity's value: ln s (3),
+// opacity, canonical SH (12).
 constexpr int kChannels = 4 + kShFloats;
-constexpr int kZstdLevel = 1;
 constexpr float kInvSqrt2 = 0.70710678118654752f;
 constexpr uint32_t kRotationBits = 10;
 constexpr uint32_t kRotationMax = (1u << kRotationBits) - 1;
 
-// Positions 3 × 2 planes, the largest component's index, the other three 3 × 2 planes, the
-// dynamic channels one plane each.
-size_t BodyBytes(size_t n, size_t d) { return 6 * n + n + 6 * n + kChannels * d; }
+// The planes: positions 3 × N, the largest component's index N, the other three components
+// 3 × N, one of D for each of the `coded` dynamic channels (those with a step: a channel the frame
+// leaves at the identity's values has none); then the six u16 fields' escapes, 2 bytes each.
+constexpr int kEscapedFields = 6;
+size_t PlaneBytes(size_t n, size_t d, size_t coded) { return 7 * n + coded * d; }
+size_t CodedChannels(const float* step) { return static_cast<size_t>(std::count_if(step, step + kChannels, [](float s) { return s > 0; })); }
 constexpr size_t kStaticHeader = 28;
 // T² and every texel fit in 32 bits.
 constexpr uint32_t kMaxResolution = 65535;
@@ -47,6 +52,59 @@ uint32_t Quantize(float x, float lo, float scale, float levels) {
 }
 float Dequantize(uint32_t q, float lo, float hi, uint32_t levels) {
   return hi > lo ? lo + static_cast<float>(q) * ((hi - lo) / static_cast<float>(levels)) : lo;
+}
+
+// A channel's change Δ from the identity in 8 bits with 0 on a level (an unchanged value comes
+// back exactly): Δ = (c − zero)·step. The levels span [min(Δ, 0), max(Δ, 0)] with one to spare,
+// so that the zero code can be whole: step = (hi − lo)/254, zero = ⌈−lo/step⌉ ≤ 254.
+struct DeltaLevels {
+  float step = 0;
+  uint8_t zero = 0;
+};
+DeltaLevels LevelsOf(float lo, float hi) {
+  lo = std::min(lo, 0.0f);
+  hi = std::max(hi, 0.0f);
+  if (!(hi > lo)) return {};
+  const float step = (hi - lo) / 254;
+  return {step, static_cast<uint8_t>(std::min(254.0f, std::ceil(-lo / step)))};
+}
+uint8_t QuantizeDelta(float delta, float inverse_step, float zero) {
+  return static_cast<uint8_t>(std::min(255.0f, std::max(0.0f, delta * inverse_step + zero + 0.5f)));  // NaN → 0
+}
+
+// The smallest and largest of v[0..n) with stride `period` (1 or 3): lane j of 24 keeps the
+// extremes of the values at j mod 24, so the loop vectorizes; then the lanes fold per phase.
+void PeriodicMinMax(const float* v, size_t count, int period, float* lo, float* hi) {
+  constexpr size_t kLanes = 24;
+  const size_t phases = static_cast<size_t>(period);
+  for (size_t a = 0; a < phases; ++a) lo[a] = hi[a] = a < count ? v[a] : 0.0f;
+  if (count < kLanes) {
+    for (size_t i = 0; i < count; ++i) {
+      lo[i % phases] = std::min(lo[i % phases], v[i]);
+      hi[i % phases] = std::max(hi[i % phases], v[i]);
+    }
+    return;
+  }
+  float lane_lo[kLanes], lane_hi[kLanes];
+  for (size_t j = 0; j < kLanes; ++j) lane_lo[j] = lane_hi[j] = v[j];
+  const size_t blocks = count / kLanes * kLanes;
+  for (size_t i = 0; i < blocks; i += kLanes) {
+    for (size_t j = 0; j < kLanes; ++j) {
+      lane_lo[j] = v[i + j] < lane_lo[j] ? v[i + j] : lane_lo[j];
+      lane_hi[j] = lane_hi[j] < v[i + j] ? v[i + j] : lane_hi[j];
+    }
+  }
+  // The tail as the last whole block (values seen twice change no extreme).
+  for (size_t j = 0; j < kLanes; ++j) {
+    const float x = v[count - kLanes + j];
+    const size_t lane = (count - kLanes + j) % kLanes;
+    lane_lo[lane] = std::min(lane_lo[lane], x);
+    lane_hi[lane] = std::max(lane_hi[lane], x);
+  }
+  for (size_t j = 0; j < kLanes; ++j) {
+    lo[j % phases] = std::min(lo[j % phases], lane_lo[j]);
+    hi[j % phases] = std::max(hi[j % phases], lane_hi[j]);
+  }
 }
 
 // Smallest three: the largest |component| (the first of equals) made positive and dropped (its
@@ -91,26 +149,6 @@ Mat3f SkinningRotation(const float* q, const float* q_t) {
   return (QuaternionAt(q) * QuaternionAt(q_t).conjugate()).normalized().toRotationMatrix();
 }
 
-// The SH channels (4–15) of Gaussian g: its SH with band 1 turned back to canonical axes.
-void CanonicalSh(const GaussianCloud& frame, const float* q_t, int g, float* canonical) {
-  const float* sh = frame.sh_of(g);
-  for (int i = 0; i < 3; ++i) canonical[i] = sh[i];
-  RotateShBand1(SkinningRotation(frame.rotations.data() + 4 * g, q_t).transpose(), sh, canonical);
-}
-
-// A u16 array as two byte planes (least significant first), and back.
-void PutPlanes(std::span<const uint16_t> z, uint8_t* out) {
-  const size_t n = z.size();
-  for (size_t i = 0; i < n; ++i) {
-    out[i] = static_cast<uint8_t>(z[i]);
-    out[n + i] = static_cast<uint8_t>(z[i] >> 8);
-  }
-}
-void GetPlanes(const uint8_t* in, std::span<uint16_t> z) {
-  const size_t n = z.size();
-  for (size_t i = 0; i < n; ++i) z[i] = static_cast<uint16_t>(in[i] | (in[n + i] << 8));
-}
-
 // The rotations' prediction: the item above counts only where its largest component is the same.
 void RotationAbove(std::span<const int> above, std::span<const uint8_t> largest, std::vector<int>& out) {
   out.resize(above.size());
@@ -138,10 +176,18 @@ bool AllFinite(const float* v, size_t n) {
   return true;
 }
 
-// Level kZstdLevel, with the frame's content size and checksum (corrupt bytes are caught).
+// Level 1's fast strategy made faster on the planes' noise-like low bytes, where matches are
+// rare: a small hash table (2^10), matches of 7 bytes or more, and a search that skips ahead
+// fast where it finds none (targetLength, ZSTD_fast's acceleration), with the literals still
+// Huffman-coded. Measured on a T = 256 body: 1.37 → 0.61 ms, 247 → 259 KB. With the frame's
+// content size and checksum (corrupt bytes are caught).
 ZSTD_CCtx* NewCompressor() {
   ZSTD_CCtx* c = ZSTD_createCCtx();
-  ZSTD_CCtx_setParameter(c, ZSTD_c_compressionLevel, kZstdLevel);
+  ZSTD_CCtx_setParameter(c, ZSTD_c_compressionLevel, 1);
+  ZSTD_CCtx_setParameter(c, ZSTD_c_hashLog, 10);
+  ZSTD_CCtx_setParameter(c, ZSTD_c_minMatch, 7);
+  ZSTD_CCtx_setParameter(c, ZSTD_c_targetLength, 24);
+  ZSTD_CCtx_setParameter(c, ZSTD_c_literalCompressionMode, ZSTD_ps_enable);
   ZSTD_CCtx_setParameter(c, ZSTD_c_checksumFlag, 1);
   return c;
 }
@@ -168,17 +214,12 @@ struct GaussianQuantizedEncoder::Context {
   // The layout the prediction tables were built for.
   int resolution = -1;
   std::vector<int> texel, dynamic_index, above, dynamic_above;
-  std::vector<int> rotation_above;
-  std::vector<uint16_t> values, residuals;  // one u16 field
-  std::vector<uint32_t> rotations;
+  std::vector<uint16_t> values[kEscapedFields];  // positions x, y, z; the kept rotation components
+  std::vector<uint16_t> escapes[kEscapedFields];
   std::vector<uint8_t> largest;
-  std::vector<float> channels;              // [kChannels, D]
-  std::vector<uint8_t> codes, code_residuals;  // one channel
+  std::vector<float> deltas;                   // [kChannels, D]
+  std::vector<uint8_t> codes[2];               // one channel, for each half of the channels
   std::vector<uint8_t> packed;                 // the zstd frame
-  // ln s of the dynamic Gaussians [D, 3] and the bits of the s they are of: an expression moves
-  // few scales, so most logs are the last frame's.
-  std::vector<uint32_t> scale_bits;
-  std::vector<float> log_scale;
   ~Context() { ZSTD_freeCCtx(cctx); }
 
   void Prepare(const GaussianQuantizedLayout& layout) {
@@ -191,103 +232,148 @@ struct GaussianQuantizedEncoder::Context {
     dynamic_index.assign(layout.dynamic_index.begin(), layout.dynamic_index.end());
     above = ItemsAbove(texel, resolution);
     dynamic_above = ItemsAbove(DynamicTexels(texel, dynamic_index), resolution);
-    scale_bits.assign(3 * dynamic_index.size(), ~0u);
-    log_scale.assign(3 * dynamic_index.size(), 0.0f);
   }
 
-  // The 16 dynamic channels, channel-major into `channels`: ln s, opacity, canonical SH.
-  void DynamicChannels(const GaussianCloud& frame, const std::vector<float>& canonical_rotations) {
+  // Channels [first, last)'s changes, channel-major into `deltas`: ln(s / s_identity) (0
+  // without a log where s did not change), o − o_identity, sh − sh_identity.
+  void DynamicDeltas(const CanonicalAttributes& current, const CanonicalAttributes& identity, int first, int last) {
     const size_t d = dynamic_index.size();
-    float sh[kShFloats];
     for (size_t i = 0; i < d; ++i) {
       const size_t g = static_cast<size_t>(dynamic_index[i]);
-      for (size_t a = 0; a < 3; ++a) {
-        const float s = frame.scales[3 * g + a];
-        uint32_t bits;
-        std::memcpy(&bits, &s, 4);
-        if (bits != scale_bits[3 * i + a]) {
-          scale_bits[3 * i + a] = bits;
-          log_scale[3 * i + a] = std::log(s);
-        }
-        channels[a * d + i] = log_scale[3 * i + a];
+      for (int k = first; k < std::min(last, 3); ++k) {
+        const float s = current.scales[3 * g + k], s_identity = identity.scales[3 * g + k];
+        deltas[k * d + i] = s == s_identity ? 0.0f : std::log(s / s_identity);
       }
-      channels[3 * d + i] = frame.opacities[g];
-      CanonicalSh(frame, canonical_rotations.data() + 4 * g, static_cast<int>(g), sh);
-      for (int k = 0; k < kShFloats; ++k) channels[(4 + k) * d + i] = sh[k];
+      if (first <= 3 && 3 < last) deltas[3 * d + i] = current.opacities[g] - identity.opacities[g];
+      for (int k = std::max(first, 4); k < last; ++k) {
+        deltas[k * d + i] = current.sh[kShFloats * g + (k - 4)] - identity.sh[kShFloats * g + (k - 4)];
+      }
+    }
+  }
+
+  // Channels [first, last) as 8-bit codes of their changes (levels[k]), predicted over the
+  // dynamic Gaussians; channel k's plane at planes + k·D where it is coded.
+  void PutDynamic(const CanonicalAttributes& current, const CanonicalAttributes& identity, int first, int last,
+                  DeltaLevels* levels, uint8_t* planes) {
+    const size_t d = dynamic_index.size();
+    DynamicDeltas(current, identity, first, last);
+    std::vector<uint8_t>& q = codes[first == 0 ? 0 : 1];
+    q.resize(d);
+    for (int k = first; k < last; ++k) {
+      const float* delta = deltas.data() + k * d;
+      float lo, hi;
+      PeriodicMinMax(delta, d, 1, &lo, &hi);
+      levels[k] = LevelsOf(lo, hi);
+      if (!(levels[k].step > 0)) continue;
+      const float inverse_step = 1.0f / levels[k].step;
+      const float zero = levels[k].zero;
+      for (size_t i = 0; i < d; ++i) q[i] = QuantizeDelta(delta[i], inverse_step, zero);
+      PredictResiduals(q, dynamic_above, std::span<uint8_t>(planes + k * d, d));
+    }
+  }
+
+  // Positions as 16-bit fixed point in the box, the three axes predicted in one pass (the fast
+  // path of PredictResiduals), into planes at `planes` (3 × N) and escapes 0–2.
+  void PutPositions(const GaussianCloud& frame, const float* box_min, const float* box_max, uint8_t* planes) {
+    const size_t n = static_cast<size_t>(frame.size());
+    float scale[3];
+    uint32_t previous[3] = {0, 0, 0};
+    for (int a = 0; a < 3; ++a) scale[a] = QuantizeScale(box_min[a], box_max[a], 65535);
+    // Plain pointers: the byte stores could alias a vector's own fields.
+    const float* p = frame.positions.data();
+    const int* up_of = above.data();
+    uint16_t* q_of[3] = {values[0].data(), values[1].data(), values[2].data()};
+    for (size_t g = 0; g < n; ++g) {
+      const size_t u = AboveIndex(up_of[g]);
+      const uint32_t keep = AboveMask(up_of[g], 0xFFFF);
+      for (int a = 0; a < 3; ++a) {
+        const uint32_t q = Quantize(p[3 * g + a], box_min[a], scale[a], 65535);
+        q_of[a][g] = static_cast<uint16_t>(q);
+        const uint32_t v = (q - (q_of[a][u] & keep)) & 0xFFFF;
+        PutEscaped(ZigZag((v - previous[a]) & 0xFFFF, 16), planes[a * n + g], escapes[a]);
+        previous[a] = v;
+      }
+    }
+  }
+
+  // Rotations as smallest three: the largest components' plane at `planes` (N), then the three
+  // kept components predicted over the items above with the same largest one (3 × N, escapes
+  // 3–5).
+  void PutRotations(const GaussianCloud& frame, uint8_t* planes) {
+    const size_t n = static_cast<size_t>(frame.size());
+    uint8_t* largest_plane = planes;
+    planes += n;
+    uint32_t previous[3] = {0, 0, 0};
+    const float* rotation = frame.rotations.data();
+    const int* up_of = above.data();
+    uint16_t* q_of[3] = {values[3].data(), values[4].data(), values[5].data()};
+    for (size_t g = 0; g < n; ++g) {
+      const uint32_t packed = PackRotation(rotation + 4 * g);
+      const uint8_t largest = static_cast<uint8_t>(packed >> 30);
+      largest_plane[g] = largest;
+      const int above_g = up_of[g];
+      const int up = largest_plane[AboveIndex(above_g)] == largest ? above_g : -1;
+      const size_t u = AboveIndex(up);
+      const uint32_t keep = AboveMask(up, kRotationMax);
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t q = (packed >> (20 - 10 * i)) & kRotationMax;
+        q_of[i][g] = static_cast<uint16_t>(q);
+        const uint32_t v = (q - (q_of[i][u] & keep)) & kRotationMax;
+        PutEscaped(ZigZag((v - previous[i]) & kRotationMax, kRotationBits), planes[i * n + g], escapes[3 + i]);
+        previous[i] = v;
+      }
     }
   }
 };
-
-
 
 GaussianQuantizedEncoder::GaussianQuantizedEncoder() : context_(std::make_unique<Context>()) {}
 GaussianQuantizedEncoder::~GaussianQuantizedEncoder() = default;
 GaussianQuantizedEncoder::GaussianQuantizedEncoder(GaussianQuantizedEncoder&&) noexcept = default;
 GaussianQuantizedEncoder& GaussianQuantizedEncoder::operator=(GaussianQuantizedEncoder&&) noexcept = default;
 
-void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const std::vector<float>& canonical_rotations,
-                                      const GaussianQuantizedLayout& layout, uint64_t sequence, std::string& out) {
+void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const CanonicalAttributes& current,
+                                      const CanonicalAttributes& identity, const GaussianQuantizedLayout& layout,
+                                      uint64_t sequence, std::string& out, ThreadPool* pool) {
   Context& c = *context_;
   c.Prepare(layout);
   const size_t n = static_cast<size_t>(frame.size());
   const size_t d = c.dynamic_index.size();
-  float box_min[3] = {0, 0, 0}, box_max[3] = {0, 0, 0};
-  if (n > 0) {
-    for (int a = 0; a < 3; ++a) box_min[a] = box_max[a] = frame.positions[a];
-    for (size_t g = 0; g < n; ++g) {
-      for (int a = 0; a < 3; ++a) {
-        box_min[a] = std::min(box_min[a], frame.positions[3 * g + a]);
-        box_max[a] = std::max(box_max[a], frame.positions[3 * g + a]);
-      }
-    }
+  float box_min[3], box_max[3];
+  PeriodicMinMax(frame.positions.data(), 3 * n, 3, box_min, box_max);
+  for (int f = 0; f < kEscapedFields; ++f) {
+    c.values[f].resize(n);
+    c.escapes[f].clear();
   }
-  c.channels.resize(kChannels * d);
-  c.DynamicChannels(frame, canonical_rotations);
-  float lo[kChannels], hi[kChannels];
+  // Every channel's plane has its place, the uncoded ones dropped after.
+  body_.resize(PlaneBytes(n, d, kChannels));
+  c.deltas.resize(kChannels * d);
+  DeltaLevels levels[kChannels];
+  // Four independent parts into disjoint parts of the body: rotations, positions, the dynamic
+  // scales, opacity and DC colour (channels 0–6), SH band 1 (7–15).
+  constexpr int kBand1 = 7;
+  uint8_t* dynamic_planes = body_.data() + 7 * n;
+  auto part = [&](int item, int) {
+    if (item == 0) c.PutRotations(frame, body_.data() + 3 * n);
+    if (item == 1) c.PutPositions(frame, box_min, box_max, body_.data());
+    if (item == 2) c.PutDynamic(current, identity, 0, kBand1, levels, dynamic_planes);
+    if (item == 3) c.PutDynamic(current, identity, kBand1, kChannels, levels, dynamic_planes);
+  };
+  if (pool != nullptr) {
+    pool->ParallelFor(4, part);
+  } else {
+    for (int item = 0; item < 4; ++item) part(item, 0);
+  }
+  size_t coded = 0;
   for (int k = 0; k < kChannels; ++k) {
-    const float* channel = c.channels.data() + k * d;
-    lo[k] = hi[k] = d > 0 ? channel[0] : 0.0f;
-    for (size_t i = 0; i < d; ++i) {
-      lo[k] = std::min(lo[k], channel[i]);
-      hi[k] = std::max(hi[k], channel[i]);
-    }
+    if (!(levels[k].step > 0)) continue;
+    if (coded != static_cast<size_t>(k)) std::memmove(dynamic_planes + coded * d, dynamic_planes + k * d, d);
+    ++coded;
   }
-  body_.resize(BodyBytes(n, d));
-  uint8_t* body = body_.data();
-  c.values.resize(n);
-  c.residuals.resize(n);
-  for (int a = 0; a < 3; ++a) {
-    const float scale = QuantizeScale(box_min[a], box_max[a], 65535);
-    const float* p = frame.positions.data() + a;
-    for (size_t g = 0; g < n; ++g) c.values[g] = static_cast<uint16_t>(Quantize(p[3 * g], box_min[a], scale, 65535));
-    PredictResiduals(c.values, c.above, 16, c.residuals);
-    PutPlanes(c.residuals, body);
-    body += 2 * n;
-  }
-  c.rotations.resize(n);
-  c.largest.resize(n);
-  for (size_t g = 0; g < n; ++g) {
-    c.rotations[g] = PackRotation(frame.rotations.data() + 4 * g);
-    c.largest[g] = static_cast<uint8_t>(c.rotations[g] >> 30);
-  }
-  std::copy(c.largest.begin(), c.largest.end(), body);
-  body += n;
-  RotationAbove(c.above, c.largest, c.rotation_above);
-  for (int shift = 20; shift >= 0; shift -= 10) {
-    for (size_t g = 0; g < n; ++g) c.values[g] = static_cast<uint16_t>((c.rotations[g] >> shift) & kRotationMax);
-    PredictResiduals(c.values, c.rotation_above, kRotationBits, c.residuals);
-    PutPlanes(c.residuals, body);
-    body += 2 * n;
-  }
-  c.codes.resize(d);
-  c.code_residuals.resize(d);
-  for (int k = 0; k < kChannels; ++k) {
-    const float scale = QuantizeScale(lo[k], hi[k], 255);
-    const float* channel = c.channels.data() + k * d;
-    for (size_t i = 0; i < d; ++i) c.codes[i] = static_cast<uint8_t>(Quantize(channel[i], lo[k], scale, 255));
-    PredictResiduals(c.codes, c.dynamic_above, c.code_residuals);
-    std::copy(c.code_residuals.begin(), c.code_residuals.end(), body);
-    body += d;
+  body_.resize(PlaneBytes(n, d, coded));
+  for (const std::vector<uint16_t>& e : c.escapes) {
+    const size_t at = body_.size();
+    body_.resize(at + 2 * e.size());
+    std::memcpy(body_.data() + at, e.data(), 2 * e.size());  // little-endian
   }
 
   out.assign(kQuantizedFrameMagic, 8);
@@ -297,8 +383,8 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const std::vec
   Put(out, sequence);
   for (float b : box_min) Put(out, b);
   for (float b : box_max) Put(out, b);
-  for (float b : lo) Put(out, b);
-  for (float b : hi) Put(out, b);
+  for (const DeltaLevels& l : levels) Put(out, l.step);
+  for (const DeltaLevels& l : levels) Put(out, l.zero);
   Put(out, static_cast<uint32_t>(body_.size()));
   // Into a buffer that keeps its size (a string would zero the bound on every frame).
   c.packed.resize(std::max(c.packed.size(), ZSTD_compressBound(body_.size())));
@@ -367,17 +453,21 @@ absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::strin
   return part;
 }
 
-absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, GaussianQuantizedStatic& part,
+absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, const GaussianQuantizedStatic& part,
                                                 GaussianCloud& cloud) {
   ByteReader r(bytes);
   uint32_t version, n, d, body_size;
   uint64_t sequence;
-  float box[6], lo[kChannels], hi[kChannels];
+  float box[6], step[kChannels];
+  uint8_t zero[kChannels] = {};
   if (!r.Magic(kQuantizedFrameMagic)) return Invalid("frame", "magic is not GAIAQD01");
   if (!r.Get(version)) return Invalid("frame", "truncated header");
   if (version != kVersion) return Invalid("frame", absl::StrFormat("version %d, expected %d", version, kVersion));
-  if (!r.Get(n) || !r.Get(d) || !r.Get(sequence) || !r.GetFloats(box, 6) || !r.GetFloats(lo, kChannels) ||
-      !r.GetFloats(hi, kChannels) || !r.Get(body_size)) {
+  if (!r.Get(n) || !r.Get(d) || !r.Get(sequence) || !r.GetFloats(box, 6) || !r.GetFloats(step, kChannels)) {
+    return Invalid("frame", "truncated header");
+  }
+  for (uint8_t& z : zero) r.Get(z);
+  if (!r.Get(body_size)) {
     return Invalid("frame", "truncated header");
   }
   const size_t expected_n = static_cast<size_t>(part.canonical.size());
@@ -385,33 +475,44 @@ absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, Gaussian
     return Invalid("frame", absl::StrFormat("N = %d, D = %d do not match the static part (%d, %d)", n, d, expected_n,
                                         part.dynamic_index.size()));
   }
-  if (!AllFinite(box, 6) || !AllFinite(lo, kChannels) || !AllFinite(hi, kChannels)) {
-    return Invalid("frame", "non-finite bounding box or channel range");
+  if (!AllFinite(box, 6) || !AllFinite(step, kChannels)) {
+    return Invalid("frame", "non-finite bounding box or channel step");
   }
   for (int a = 0; a < 3; ++a) {
     if (box[a] > box[3 + a]) return Invalid("frame", absl::StrFormat("box_min[%d] > box_max[%d]", a, a));
   }
   for (int k = 0; k < kChannels; ++k) {
-    if (lo[k] > hi[k]) return Invalid("frame", absl::StrFormat("channel %d: lo > hi", k));
+    if (step[k] < 0) return Invalid("frame", absl::StrFormat("channel %d: step < 0", k));
   }
-  const size_t expected_body = BodyBytes(n, d);
-  if (body_size != expected_body) {
-    return Invalid("frame", absl::StrFormat("body_size %d, expected %d for N = %d, D = %d", body_size, expected_body, n, d));
+  const size_t coded = CodedChannels(step);
+  // The planes, then 2 bytes for each escape: at most one per item of each escaped field.
+  const size_t planes = PlaneBytes(n, d, coded);
+  const size_t max_escapes = kEscapedFields * static_cast<size_t>(n);
+  if (body_size < planes || (body_size - planes) % 2 != 0 || (body_size - planes) / 2 > max_escapes) {
+    return Invalid("frame", absl::StrFormat("body_size %d is not %d plane bytes (N = %d, D = %d, %d coded channels) "
+                                            "and up to %d two-byte escapes",
+                                            body_size, planes, n, d, coded, max_escapes));
   }
   const std::string_view packed = r.Rest();
   const unsigned long long content = ZSTD_getFrameContentSize(packed.data(), packed.size());
-  if (content != expected_body) return Invalid("frame", "zstd frame missing, corrupt or of the wrong size");
-  std::vector<uint8_t> body(expected_body);
+  if (content != body_size) return Invalid("frame", "zstd frame missing, corrupt or of the wrong size");
+  std::vector<uint8_t> body(body_size);
   const size_t got = ZSTD_decompress(body.data(), body.size(), packed.data(), packed.size());
-  if (ZSTD_isError(got) || got != expected_body) {
+  if (ZSTD_isError(got) || got != body_size) {
     return Invalid("frame", absl::StrFormat("zstd: %s", ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short body"));
   }
+  std::vector<uint16_t> escapes((body_size - planes) / 2);
+  std::memcpy(escapes.data(), body.data() + planes, 2 * escapes.size());  // little-endian
+  size_t next_escape = 0;
+  const auto get_field = [&](const uint8_t* plane, std::span<uint16_t> residuals) {
+    return GetEscaped(std::span<const uint8_t>(plane, n), escapes, next_escape, residuals);
+  };
   cloud.Resize(static_cast<int>(n), kShDegree);
   const uint8_t* in = body.data();
   std::vector<uint16_t> residuals(n), values(n);
   for (int a = 0; a < 3; ++a) {
-    GetPlanes(in, residuals);
-    in += 2 * n;
+    if (!get_field(in, residuals)) return Invalid("frame", "fewer escapes than the planes name");
+    in += n;
     ReconstructFromResiduals(residuals, part.above, 16, values);
     for (size_t g = 0; g < n; ++g) cloud.positions[3 * g + a] = Dequantize(values[g], box[a], box[3 + a], 65535);
   }
@@ -425,36 +526,47 @@ absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, Gaussian
   std::vector<uint32_t> rotations(n);
   for (size_t g = 0; g < n; ++g) rotations[g] = static_cast<uint32_t>(largest[g]) << 30;
   for (int shift = 20; shift >= 0; shift -= 10) {
-    GetPlanes(in, residuals);
-    in += 2 * n;
+    if (!get_field(in, residuals)) return Invalid("frame", "fewer escapes than the planes name");
+    in += n;
     ReconstructFromResiduals(residuals, rotation_above, kRotationBits, values);
     for (size_t g = 0; g < n; ++g) rotations[g] |= static_cast<uint32_t>(values[g]) << shift;
   }
+  if (next_escape != escapes.size()) {
+    return Invalid("frame", absl::StrFormat("%d escapes, the planes name %d", escapes.size(), next_escape));
+  }
   for (size_t g = 0; g < n; ++g) UnpackRotation(rotations[g], cloud.rotations.data() + 4 * g);
-  GaussianCloud& c = part.canonical;
+  const GaussianCloud& identity = part.canonical;
+  cloud.scales = identity.scales;
+  cloud.opacities = identity.opacities;
+  // The dynamic Gaussians' canonical SH [D, 12]; the others' is the identity's.
+  std::vector<float> dynamic_sh(kShFloats * d);
   std::vector<uint8_t> codes(d);
   for (int k = 0; k < kChannels; ++k) {
-    ReconstructFromResiduals(std::span<const uint8_t>(in, d), part.dynamic_above, codes);
-    in += d;
+    if (step[k] > 0) {
+      ReconstructFromResiduals(std::span<const uint8_t>(in, d), part.dynamic_above, codes);
+      in += d;
+    } else {
+      std::fill(codes.begin(), codes.end(), zero[k]);
+    }
     for (size_t i = 0; i < d; ++i) {
-      const float v = Dequantize(codes[i], lo[k], hi[k], 255);
+      const float delta = (static_cast<float>(codes[i]) - static_cast<float>(zero[k])) * step[k];
       const size_t g = static_cast<size_t>(part.dynamic_index[i]);
       if (k < 3) {
-        c.scales[3 * g + k] = std::exp(v);
+        cloud.scales[3 * g + k] = identity.scales[3 * g + k] * std::exp(delta);
       } else if (k == 3) {
-        c.opacities[g] = v;
+        cloud.opacities[g] = identity.opacities[g] + delta;
       } else {
-        c.sh[kShFloats * g + (k - 4)] = v;
+        dynamic_sh[kShFloats * i + (k - 4)] = identity.sh[kShFloats * g + (k - 4)] + delta;
       }
     }
   }
-  cloud.scales = c.scales;
-  cloud.opacities = c.opacities;
+  size_t next_dynamic = 0;
   for (size_t g = 0; g < n; ++g) {
-    const float* sh_t = c.sh.data() + kShFloats * g;
+    const bool dynamic = next_dynamic < d && static_cast<size_t>(part.dynamic_index[next_dynamic]) == g;
+    const float* sh_t = dynamic ? dynamic_sh.data() + kShFloats * next_dynamic++ : identity.sh.data() + kShFloats * g;
     float* sh = cloud.sh.data() + kShFloats * g;
     for (int i = 0; i < 3; ++i) sh[i] = sh_t[i];
-    RotateShBand1(SkinningRotation(cloud.rotations.data() + 4 * g, c.rotations.data() + 4 * g), sh_t, sh);
+    RotateShBand1(SkinningRotation(cloud.rotations.data() + 4 * g, identity.rotations.data() + 4 * g), sh_t, sh);
   }
   return sequence;
 }

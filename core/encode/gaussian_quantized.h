@@ -7,8 +7,9 @@
 //
 //   positions   16-bit fixed point in the frame's bounding box, per axis
 //   rotations   smallest-three in 32 bits (2-bit index of the largest component, 3 × 10 bits)
-//   dynamic     log scale, opacity and canonical SH of the D dynamic Gaussians, 8 bits each
-//               with a per-frame [lo, hi] per channel
+//   dynamic     the D dynamic Gaussians' change from the identity (the static part) of ln s,
+//               opacity and canonical SH, 8 bits each with a per-frame step per channel and 0
+//               on a level, so what an expression leaves alone comes back exactly
 //
 // each integer field predicted from its neighbours on the UV grid (texel_prediction.h: the
 // Gaussian above and the previous one), its zigzagged residuals split into byte planes, then
@@ -18,7 +19,8 @@
 //   GaussianQuantizedLayout layout{T, bindings.texel, rig.expression_gaussians};
 //   GaussianQuantizedEncoder encoder;
 //   std::string s = EncodeGaussianQuantizedStatic(canonical, layout);   // once
-//   encoder.Encode(frame_cloud, canonical.rotations, layout, sequence, payload);
+//   encoder.Encode(frame_cloud, CanonicalOf(avatar.canonical()), CanonicalOf(identity.lifted), layout,
+//                  sequence, payload);
 //   ASSIGN_OR_RETURN(GaussianQuantizedStatic part, DecodeGaussianQuantizedStatic(s));
 //   ASSIGN_OR_RETURN(uint64_t seq, ApplyGaussianQuantized(payload, part, cloud));
 #pragma once
@@ -32,6 +34,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/render/gaussian_cloud.h"
+#include "core/util/parallel.h"
 
 namespace gaia {
 
@@ -42,6 +45,16 @@ struct GaussianQuantizedLayout {
   std::span<const int> texel;          // [N] i·T + j
   std::span<const int> dynamic_index;  // [D] Gaussian indices
 };
+
+// Canonical (unskinned) attributes of N Gaussians: linear scales [N, 3], opacities [N], SH of
+// degree 1 in canonical axes [N, 4, 3] (a LiftedAttributes' or a GaussianCloud's fields).
+struct CanonicalAttributes {
+  std::span<const float> scales, opacities, sh;
+};
+template <typename Attributes>
+CanonicalAttributes CanonicalOf(const Attributes& a) {
+  return {a.scales, a.opacities, a.sh};
+}
 
 // `canonical`: the identity's Gaussians before skinning (rotations q_T, SH unrotated; positions
 // unused). SH degree 1.
@@ -56,10 +69,13 @@ class GaussianQuantizedEncoder {
   GaussianQuantizedEncoder(GaussianQuantizedEncoder&&) noexcept;
   GaussianQuantizedEncoder& operator=(GaussianQuantizedEncoder&&) noexcept;
 
-  // `frame`: the posed cloud (SH band 1 turned); `canonical_rotations` [N, 4] q_T. The layout's
-  // prediction tables are built on the first frame and again only when the layout changes.
-  void Encode(const GaussianCloud& frame, const std::vector<float>& canonical_rotations,
-              const GaussianQuantizedLayout& layout, uint64_t sequence, std::string& out);
+  // `frame`: the posed cloud (its positions and rotations are sent); `current`: the frame's
+  // attributes before skinning (Avatar::canonical()); `identity`: the static part's. The layout's
+  // prediction tables are built on the first frame and again only when the layout changes. With a
+  // pool, positions, rotations and the dynamic channels are coded in parallel (the same bytes).
+  void Encode(const GaussianCloud& frame, const CanonicalAttributes& current, const CanonicalAttributes& identity,
+              const GaussianQuantizedLayout& layout, uint64_t sequence, std::string& out,
+              ThreadPool* pool = nullptr);
 
  private:
   struct Context;
@@ -78,10 +94,10 @@ struct GaussianQuantizedStatic {
 };
 absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::string_view bytes);
 
-// Decodes a frame into `cloud` (resized to N, SH degree 1): positions, rotations, the dynamic
-// Gaussians' scale, opacity and SH (stored into `part.canonical` too), and every Gaussian's SH with
-// band 1 turned by R = q ⊗ q_T⁻¹. Returns the sequence; INVALID_ARGUMENT naming the problem.
-absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, GaussianQuantizedStatic& part,
+// Decodes a frame into `cloud` (resized to N, SH degree 1): positions, rotations, every
+// Gaussian's scale and opacity (the identity's changed by the frame's for the dynamic ones) and
+// SH with band 1 turned by R = q ⊗ q_T⁻¹. Returns the sequence; INVALID_ARGUMENT naming the problem.
+absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, const GaussianQuantizedStatic& part,
                                                 GaussianCloud& cloud);
 
 }  // namespace gaia

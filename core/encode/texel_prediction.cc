@@ -3,17 +3,6 @@
 namespace gaia {
 namespace {
 
-// Branch-free (the residuals' signs are random, a branch on them mispredicts half the time).
-uint32_t ZigZag(uint32_t e, int bits) {
-  const int32_t s = static_cast<int32_t>(e << (32 - bits)) >> (32 - bits);  // sign-extended
-  return (static_cast<uint32_t>(s) << 1) ^ static_cast<uint32_t>(s >> 31);
-}
-uint32_t UnZigZag(uint32_t z) { return (z >> 1) ^ (0u - (z & 1)); }
-
-// The index of the item above (0 where there is none) and the mask that keeps its value (0 there).
-size_t AboveIndex(int u) { return static_cast<size_t>(u & ~(u >> 31)); }
-uint32_t AboveMask(int u, uint32_t mask) { return mask & ~static_cast<uint32_t>(u >> 31); }
-
 template <typename T>
 void Predict(std::span<const T> a, std::span<const int> above, int bits, std::span<T> z) {
   const uint32_t mask = (1u << bits) - 1;
@@ -63,6 +52,19 @@ void ReconstructFromResiduals(std::span<const uint16_t> z, std::span<const int> 
 }
 void ReconstructFromResiduals(std::span<const uint8_t> z, std::span<const int> above, std::span<uint8_t> a) {
   Reconstruct(z, above, 8, a);
+}
+
+bool GetEscaped(std::span<const uint8_t> plane, std::span<const uint16_t> escapes, size_t& next,
+                std::span<uint16_t> z) {
+  for (size_t k = 0; k < plane.size(); ++k) {
+    if (plane[k] < 255) {
+      z[k] = plane[k];
+    } else {
+      if (next >= escapes.size()) return false;
+      z[k] = static_cast<uint16_t>(255 + escapes[next++]);
+    }
+  }
+  return true;
 }
 
 }  // namespace gaia

@@ -16,13 +16,37 @@
 //   std::vector<int> above = ItemsAbove(texel, resolution);
 //   PredictResiduals(a, above, 16, z);      // encoder
 //   ReconstructFromResiduals(z, above, 16, a);   // decoder: a again, bit for bit
+//
+// Residuals wider than a byte are stored escaped: min(z, 255) in the field's byte plane and, where
+// that is 255, z − 255 as a u16 in the field's escapes (most residuals of a smooth field are
+// small, so a plane of high bytes would be nearly all zero). The fast encoders predict several
+// fields of an item in one pass with the inline steps below; PredictResiduals is their reference.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
 
 namespace gaia {
+
+// The index of the item above (0 where there is none) and the mask that keeps its value (0 there).
+inline size_t AboveIndex(int u) { return static_cast<size_t>(u & ~(u >> 31)); }
+inline uint32_t AboveMask(int u, uint32_t mask) { return mask & ~static_cast<uint32_t>(u >> 31); }
+
+// e as a signed w-bit number s → 2s for s ≥ 0, −2s − 1 for s < 0. Branch-free (the residuals'
+// signs are random, a branch on them mispredicts half the time).
+inline uint32_t ZigZag(uint32_t e, int bits) {
+  const int32_t s = static_cast<int32_t>(e << (32 - bits)) >> (32 - bits);  // sign-extended
+  return (static_cast<uint32_t>(s) << 1) ^ static_cast<uint32_t>(s >> 31);
+}
+inline uint32_t UnZigZag(uint32_t z) { return (z >> 1) ^ (0u - (z & 1)); }
+
+// Stores residual z escaped: its plane byte, and z − 255 into `escapes` where the byte is 255.
+inline void PutEscaped(uint32_t z, uint8_t& byte, std::vector<uint16_t>& escapes) {
+  byte = static_cast<uint8_t>(z < 255 ? z : 255);
+  if (z >= 255) escapes.push_back(static_cast<uint16_t>(z - 255));
+}
 
 // [n] for each item the index of the item on the texel right above it (texel − T, same column),
 // or −1. `texel` increasing; only earlier items are ever named (above(k) < k).
@@ -36,5 +60,10 @@ void PredictResiduals(std::span<const uint8_t> a, std::span<const int> above, st
 void ReconstructFromResiduals(std::span<const uint16_t> z, std::span<const int> above, int bits,
                               std::span<uint16_t> a);
 void ReconstructFromResiduals(std::span<const uint8_t> z, std::span<const int> above, std::span<uint8_t> a);
+
+// The residuals z of one escaped field: its byte plane and escapes[next…], `next` advanced past
+// the ones used. False where the plane needs more escapes than are left.
+bool GetEscaped(std::span<const uint8_t> plane, std::span<const uint16_t> escapes, size_t& next,
+                std::span<uint16_t> z);
 
 }  // namespace gaia

@@ -42,14 +42,22 @@ TEST(ClientsSnippet, PythonGaussiansQDecoderMatchesTheCppDecoder) {
     for (int i = 0; i < 12; ++i) canonical.sh[12 * g + i] = static_cast<float>(rng.Uniform(-1, 1));
     if (g % 4 == 1) dynamic.push_back(g);
   }
-  frame = canonical;
+  // The frame's canonical attributes: half the dynamic Gaussians change opacity, x scale and
+  // DC colour (the other half and the other channels stay the identity's).
+  GaussianCloud current = canonical;
+  for (size_t i = 0; i < dynamic.size(); i += 2) {
+    const int g = dynamic[i];
+    current.opacities[g] = static_cast<float>(rng.Uniform());
+    current.scales[3 * g] *= static_cast<float>(rng.Uniform(0.5, 2));
+    for (int c = 0; c < 3; ++c) current.sh[12 * g + c] = static_cast<float>(rng.Uniform(-1, 1));
+  }
+  frame = current;
   for (float& p : frame.positions) p = static_cast<float>(rng.Uniform(-0.3, 0.3));
-  for (int g : dynamic) frame.opacities[g] = static_cast<float>(rng.Uniform());
   for (int g = 0; g < n; ++g) {
     const float* q_t = canonical.rotations.data() + 4 * g;
     const Eigen::Quaternionf r = RandomRotation(rng);
     Store(r * Eigen::Quaternionf(q_t[0], q_t[1], q_t[2], q_t[3]), frame.rotations.data() + 4 * g);
-    RotateShBand1(r.toRotationMatrix(), canonical.sh.data() + 12 * g, frame.sh.data() + 12 * g);
+    RotateShBand1(r.toRotationMatrix(), current.sh.data() + 12 * g, frame.sh.data() + 12 * g);
   }
   GaussianQuantizedEncoder encoder;
   std::string payload;
@@ -59,7 +67,7 @@ TEST(ClientsSnippet, PythonGaussiansQDecoderMatchesTheCppDecoder) {
     if (t % 7 != 3 && t % 11 != 5) texel.push_back(t);
   }
   const GaussianQuantizedLayout layout{32, texel, dynamic};
-  encoder.Encode(frame, canonical.rotations, layout, 314, payload);
+  encoder.Encode(frame, CanonicalOf(current), CanonicalOf(canonical), layout, 314, payload);
   const std::string static_bytes = EncodeGaussianQuantizedStatic(canonical, layout);
   auto part = DecodeGaussianQuantizedStatic(static_bytes);
   ASSERT_TRUE(part.ok()) << part.status();

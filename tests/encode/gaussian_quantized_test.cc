@@ -1,9 +1,10 @@
 // GAUSSIANS_Q (core/encode/gaussian_quantized.h): every field round-trips within its
 // quantization step (positions: half a 16-bit step of the frame's box; rotations: smallest-three
-// at 10 bits; the dynamic Gaussians' log scale, opacity and SH: half an 8-bit step of the frame's
-// range; the static Gaussians' attributes exactly), band 1 comes back turned by the skinning
-// rotation; the render of a decoded T = 256 avatar frame is within 45 dB PSNR of the float32
-// render; malformed bytes are rejected naming the problem.
+// at 10 bits; the dynamic Gaussians' changes of log scale, opacity and SH: half an 8-bit step of
+// the frame's range of changes; unchanged values and the static Gaussians' attributes exactly),
+// band 1 comes back turned by the skinning rotation; channels a frame leaves alone cost no body
+// bytes; a pool gives the same bytes; the render of a decoded T = 256 avatar frame is within 45 dB
+// PSNR of the float32 render; malformed bytes are rejected naming the problem.
 #include "core/encode/gaussian_quantized.h"
 
 #include <cmath>
@@ -41,10 +42,11 @@ void Store(const Eigen::Quaternionf& q, float* out) {
   out[3] = q.z();
 }
 
-// A canonical cloud and a frame of it: every Gaussian turned by its own R (SH band 1 with it),
-// moved, and the dynamic ones given new scale, opacity and SH.
+// A canonical cloud (the identity), the frame's canonical attributes (`current`: two thirds of
+// the dynamic Gaussians given new scale, opacity and SH but for channel 2, the z scale, which no
+// Gaussian changes) and the frame: every Gaussian turned by its own R (SH band 1 with it), moved.
 struct Scene {
-  GaussianCloud canonical, frame;
+  GaussianCloud canonical, current, frame;
   std::vector<int> dynamic_index;
   std::vector<Mat3f> turn;
   int resolution = 0;
@@ -68,13 +70,18 @@ Scene RandomScene(int n) {
     const int left = s.resolution * s.resolution - t, need = n - static_cast<int>(s.texel.size());
     if (left <= need || rng.Uniform() < 0.7) s.texel.push_back(t);
   }
-  s.frame = s.canonical;
-  for (float& p : s.frame.positions) p = static_cast<float>(rng.Uniform(-0.2, 0.3));
-  for (int g : s.dynamic_index) {
-    for (int i = 0; i < 3; ++i) s.frame.scales[3 * g + i] *= static_cast<float>(rng.Uniform(0.5, 2));
-    s.frame.opacities[g] = static_cast<float>(rng.Uniform());
-    for (int i = 0; i < 12; ++i) s.frame.sh[12 * g + i] = static_cast<float>(rng.Uniform(-1.5, 1.5));
+  s.current = s.canonical;
+  for (size_t i = 0; i < s.dynamic_index.size(); i += 3) {
+    for (const size_t j : {i, i + 1}) {
+      if (j >= s.dynamic_index.size()) continue;
+      const int g = s.dynamic_index[j];
+      for (int a = 0; a < 2; ++a) s.current.scales[3 * g + a] *= static_cast<float>(rng.Uniform(0.5, 2));
+      s.current.opacities[g] = static_cast<float>(rng.Uniform());
+      for (int k = 0; k < 12; ++k) s.current.sh[12 * g + k] = static_cast<float>(rng.Uniform(-1.5, 1.5));
+    }
   }
+  s.frame = s.current;
+  for (float& p : s.frame.positions) p = static_cast<float>(rng.Uniform(-0.2, 0.3));
   s.turn.resize(n);
   for (int g = 0; g < n; ++g) {
     const Eigen::Quaternionf r = RandomRotation(rng);
@@ -97,11 +104,35 @@ float Range(const std::vector<float>& v, const std::vector<int>& index, int stri
   return hi - lo;
 }
 
+// The 8-bit step of a channel of changes: its range with 0 included, over 254.
+float DeltaStep(const std::vector<float>& now, const std::vector<float>& was, const std::vector<int>& index,
+                int stride, int offset, bool log) {
+  float lo = 0, hi = 0;
+  for (int g : index) {
+    const float a = now[stride * g + offset], b = was[stride * g + offset];
+    const float x = log ? std::log(a / b) : a - b;
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  return (hi - lo) / 254;
+}
+
+std::string Encode(GaussianQuantizedEncoder& encoder, const Scene& s, uint64_t sequence, ThreadPool* pool = nullptr) {
+  std::string payload;
+  encoder.Encode(s.frame, CanonicalOf(s.current), CanonicalOf(s.canonical), s.layout(), sequence, payload, pool);
+  return payload;
+}
+
+uint32_t BodySize(const std::string& frame) {
+  uint32_t size;
+  std::memcpy(&size, frame.data() + 132, 4);
+  return size;
+}
+
 TEST(GaussianQuantized, EveryFieldRoundTripsWithinItsStep) {
   const Scene s = RandomScene(3000);
   GaussianQuantizedEncoder encoder;
-  std::string payload;
-  encoder.Encode(s.frame, s.canonical.rotations, s.layout(), 77, payload);
+  const std::string payload = Encode(encoder, s, 77);
   auto part = DecodeGaussianQuantizedStatic(EncodeGaussianQuantizedStatic(s.canonical, s.layout()));
   ASSERT_TRUE(part.ok()) << part.status();
   EXPECT_EQ(part->dynamic_index, s.dynamic_index);
@@ -135,36 +166,68 @@ TEST(GaussianQuantized, EveryFieldRoundTripsWithinItsStep) {
   std::vector<bool> dynamic(n, false);
   for (int g : s.dynamic_index) dynamic[g] = true;
   float log_step[3], sh_step[12];
-  for (int i = 0; i < 3; ++i) log_step[i] = Range(s.frame.scales, s.dynamic_index, 3, i, true) / 255;
-  const float opacity_step = Range(s.frame.opacities, s.dynamic_index, 1, 0, false) / 255;
-  // The canonical SH range (band 1 before the turn) bounds the 8-bit step of the SH channels.
-  GaussianCloud canonical_frame = s.frame;
-  for (int g : s.dynamic_index) RotateShBand1(s.turn[g].transpose(), s.frame.sh.data() + 12 * g, canonical_frame.sh.data() + 12 * g);
-  for (int i = 0; i < 12; ++i) sh_step[i] = Range(canonical_frame.sh, s.dynamic_index, 12, i, false) / 255;
+  for (int i = 0; i < 3; ++i) log_step[i] = DeltaStep(s.current.scales, s.canonical.scales, s.dynamic_index, 3, i, true);
+  const float opacity_step = DeltaStep(s.current.opacities, s.canonical.opacities, s.dynamic_index, 1, 0, false);
+  for (int i = 0; i < 12; ++i) sh_step[i] = DeltaStep(s.current.sh, s.canonical.sh, s.dynamic_index, 12, i, false);
+  EXPECT_EQ(log_step[2], 0.0f);
+  int unchanged = 0;
   for (int g = 0; g < n; ++g) {
+    const bool changed = s.current.opacities[g] != s.canonical.opacities[g];
+    unchanged += dynamic[g] && !changed;
     for (int i = 0; i < 3; ++i) {
       const float want = s.frame.scales[3 * g + i], got = out.scales[3 * g + i];
-      if (dynamic[g]) {
+      if (changed) {
         ASSERT_NEAR(std::log(got), std::log(want), log_step[i] / 2 * 1.01f + 1e-6f) << g;
       } else {
-        ASSERT_EQ(got, want) << g;
+        ASSERT_EQ(got, want) << g;  // the identity's, bit for bit
       }
     }
-    if (dynamic[g]) {
+    if (changed) {
       ASSERT_NEAR(out.opacities[g], s.frame.opacities[g], opacity_step / 2 * 1.01f + 1e-6f) << g;
     } else {
       ASSERT_EQ(out.opacities[g], s.frame.opacities[g]) << g;
     }
     for (int i = 0; i < 12; ++i) {
       // Band 1 is turned by the decoded rotation: its error adds ~2·2.2e-3 of the coefficients' size.
-      const float quantization = dynamic[g] ? sh_step[i] / 2 * 1.01f * (i < 3 ? 1.0f : std::sqrt(3.0f)) : 0.0f;
+      const float quantization = changed ? sh_step[i] / 2 * 1.01f * (i < 3 ? 1.0f : std::sqrt(3.0f)) : 0.0f;
       const float turn = i < 3 ? 0.0f : 1.2e-2f * 1.5f * std::sqrt(3.0f);
       ASSERT_NEAR(out.sh[12 * g + i], s.frame.sh[12 * g + i], quantization + turn + 1e-6f) << g << " sh " << i;
-      if (!dynamic[g] && i < 3) {
+      if (!changed && i < 3) {
         ASSERT_EQ(out.sh[12 * g + i], s.frame.sh[12 * g + i]) << g;
       }
     }
   }
+  EXPECT_GT(unchanged, 300);
+}
+
+TEST(GaussianQuantized, ChannelsAFrameLeavesAloneCostNoBodyBytes) {
+  Scene s = RandomScene(3000);
+  const size_t n = s.frame.size(), d = s.dynamic_index.size();
+  GaussianQuantizedEncoder encoder;
+  auto escapes = [&](const std::string& frame) { return BodySize(frame) - 7 * n; };
+  // 15 channels change (not the z scale): 15 planes of D besides the escapes.
+  const std::string changed = Encode(encoder, s, 1);
+  const uint32_t changed_escapes = (BodySize(changed) - 7 * n - 15 * d);
+  EXPECT_EQ(changed_escapes % 2, 0u);
+  s.current = s.canonical;
+  const std::string still = Encode(encoder, s, 2);
+  EXPECT_EQ(escapes(still), changed_escapes);  // the same positions and rotations
+  auto part = DecodeGaussianQuantizedStatic(EncodeGaussianQuantizedStatic(s.canonical, s.layout()));
+  ASSERT_TRUE(part.ok());
+  GaussianCloud out;
+  ASSERT_TRUE(ApplyGaussianQuantized(still, *part, out).ok());
+  EXPECT_EQ(out.scales, s.canonical.scales);
+  EXPECT_EQ(out.opacities, s.canonical.opacities);
+  for (size_t g = 0; g < n; ++g) {
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(out.sh[12 * g + i], s.canonical.sh[12 * g + i]) << g;
+  }
+}
+
+TEST(GaussianQuantized, APoolGivesTheSameBytes) {
+  const Scene s = RandomScene(5000);
+  ThreadPool pool(2);
+  GaussianQuantizedEncoder alone, pooled;
+  for (uint64_t sequence : {1, 2}) EXPECT_EQ(Encode(pooled, s, sequence, &pool), Encode(alone, s, sequence));
 }
 
 double Psnr(const std::vector<float>& a, const std::vector<float>& b) {
@@ -190,7 +253,7 @@ TEST(GaussianQuantized, RenderOfAT256FrameIsWithin45DbOfFloat32) {
                                        p.rig->expression_gaussians};
   GaussianQuantizedEncoder encoder;
   std::string payload;
-  encoder.Encode(cloud, canonical.rotations, layout, 0, payload);
+  encoder.Encode(cloud, CanonicalOf(avatar->canonical()), CanonicalOf(canonical), layout, 0, payload);
   auto part = DecodeGaussianQuantizedStatic(EncodeGaussianQuantizedStatic(canonical, layout));
   ASSERT_TRUE(part.ok()) << part.status();
   GaussianCloud decoded;
@@ -225,7 +288,7 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
            {good_static + "x", "bytes, not"},
            {std::string(good_static).replace(8, 1, "\x09"), "version"},
            {std::string(good_static).replace(16, 1, "\x02"), "sh_degree"},
-           {std::string(good_static).replace(8, 1, "\x01"), "version 1, expected 2"},
+           {std::string(good_static).replace(8, 1, "\x02"), "version 2, expected 3"},
            {std::string(good_static).replace(24, 4, std::string("\x04\x01\x01\xBB", 4)), "T = 3137405188, expected 1 to 65535"},
            {std::string(good_static).replace(24, 4, std::string(4, '\0')), "T = 0"},
            {EncodeGaussianQuantizedStatic(bad_rotation, s.layout()), "rotations[5]"},
@@ -240,11 +303,8 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
   auto part = DecodeGaussianQuantizedStatic(good_static);
   ASSERT_TRUE(part.ok());
   GaussianQuantizedEncoder encoder;
-  std::string good;
-  encoder.Encode(s.frame, s.canonical.rotations, s.layout(), 1, good);
-  std::string other_n;
-  const Scene other = RandomScene(41);
-  encoder.Encode(other.frame, other.canonical.rotations, other.layout(), 1, other_n);
+  const std::string good = Encode(encoder, s, 1);
+  const std::string other_n = Encode(encoder, RandomScene(41), 1);
   const auto set_float = [&](size_t offset, float v) {
     std::string b = good;
     std::memcpy(b.data() + offset, &v, 4);
@@ -252,29 +312,38 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
   };
   std::string corrupt = good;
   corrupt[corrupt.size() - 5] ^= 0x5A;
-  // A well-formed zstd body whose `largest` plane (after the 6·N position bytes) names index 7.
-  std::string bad_largest = good.substr(0, 184);
-  {
-    const size_t n = s.frame.size();
-    std::string body(13 * n + 16 * s.dynamic_index.size(), '\0');
-    ASSERT_EQ(ZSTD_decompress(body.data(), body.size(), good.data() + 184, good.size() - 184), body.size());
-    body[6 * n + 2] = 7;
-    std::string packed(ZSTD_compressBound(body.size()), '\0');
-    packed.resize(ZSTD_compress(packed.data(), packed.size(), body.data(), body.size(), 1));
-    bad_largest += packed;
-  }
+  // Well-formed zstd bodies: `largest` (after the 3·N position bytes) naming index 7; one escape
+  // more than the planes name; one fewer.
+  const size_t n = s.frame.size();
+  std::string body(BodySize(good), '\0');
+  ASSERT_EQ(ZSTD_decompress(body.data(), body.size(), good.data() + 136, good.size() - 136), body.size());
+  ASSERT_GE(body.size(), 7 * n + 2) << "the random scene's positions need escapes";
+  const auto with_body = [&](std::string b) {
+    std::string frame = good.substr(0, 136);
+    const uint32_t size = static_cast<uint32_t>(b.size());
+    std::memcpy(frame.data() + 132, &size, 4);
+    std::string packed(ZSTD_compressBound(b.size()), '\0');
+    packed.resize(ZSTD_compress(packed.data(), packed.size(), b.data(), b.size(), 1));
+    return frame + packed;
+  };
+  std::string largest_7 = body;
+  largest_7[3 * n + 2] = 7;
   for (const auto& [bytes, what] : std::vector<std::pair<std::string, std::string>>{
            {"GAIAGD01", "magic"},
            {good.substr(0, 40), "truncated header"},
-           {std::string(good).replace(8, 1, "\x01"), "version 1, expected 2"},
+           {std::string(good).replace(8, 1, "\x02"), "version 2, expected 3"},
            {other_n, "do not match"},
            {set_float(28, NAN), "non-finite"},
            {set_float(28, 1e9f), "box_min[0] > box_max[0]"},
-           {set_float(52, 1e9f), "channel 0: lo > hi"},
-           {std::string(good).replace(180, 1, "\x01"), "body_size"},
+           {set_float(52, -1.0f), "channel 0: step < 0"},
+           {set_float(60, NAN), "non-finite bounding box or channel step"},
+           {std::string(good).replace(132, 4, std::string("\x01\x00\x00\x00", 4)), "body_size 1 is not"},
+           {std::string(good).replace(132, 4, std::string("\xFF\xFF\xFF\x7F", 4)), "two-byte escapes"},
            {good.substr(0, good.size() - 3), "zstd"},
            {corrupt, "zstd"},
-           {bad_largest, "rotation 2: largest component index 7 > 3"},
+           {with_body(largest_7), "rotation 2: largest component index 7 > 3"},
+           {with_body(body + std::string(2, '\0')), "escapes, the planes name"},
+           {with_body(body.substr(0, body.size() - 2)), "fewer escapes than the planes name"},
        }) {
     GaussianCloud cloud;
     auto r = ApplyGaussianQuantized(bytes, *part, cloud);

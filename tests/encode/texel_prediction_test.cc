@@ -60,6 +60,41 @@ TEST(TexelPrediction, ResidualsDecodeBitForBit) {
   EXPECT_EQ(back, a);
 }
 
+TEST(TexelPrediction, EscapedResidualsComeBackAndMissingEscapesAreCaught) {
+  const std::vector<uint16_t> z = {0, 254, 255, 256, 1023, 65535, 7};
+  std::vector<uint8_t> plane(z.size());
+  std::vector<uint16_t> escapes;
+  for (size_t k = 0; k < z.size(); ++k) PutEscaped(z[k], plane[k], escapes);
+  EXPECT_EQ(plane, (std::vector<uint8_t>{0, 254, 255, 255, 255, 255, 7}));
+  EXPECT_EQ(escapes, (std::vector<uint16_t>{0, 1, 768, 65280}));
+  std::vector<uint16_t> back(z.size());
+  size_t next = 0;
+  ASSERT_TRUE(GetEscaped(plane, escapes, next, back));
+  EXPECT_EQ(back, z);
+  EXPECT_EQ(next, escapes.size());
+  next = 0;
+  EXPECT_FALSE(GetEscaped(plane, std::span<const uint16_t>(escapes).first(3), next, back));
+}
+
+// The inline steps the fast encoders use are PredictResiduals' own: one pass over an item's
+// fields with AboveIndex/AboveMask/ZigZag gives the same residuals.
+TEST(TexelPrediction, TheInlineStepsGiveTheReferenceResiduals) {
+  SplitMix64 rng(9);
+  const int t = 40;
+  const std::vector<int> texel = RandomTexels(t, 0.6, rng);
+  const std::vector<int> above = ItemsAbove(texel, t);
+  std::vector<uint16_t> a(texel.size()), want(texel.size());
+  for (uint16_t& v : a) v = static_cast<uint16_t>(rng.NextU64());
+  PredictResiduals(a, above, 16, want);
+  uint32_t previous = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    const uint32_t v = (a[k] - (a[AboveIndex(above[k])] & AboveMask(above[k], 0xFFFF))) & 0xFFFF;
+    ASSERT_EQ(ZigZag((v - previous) & 0xFFFF, 16), want[k]) << k;
+    ASSERT_EQ(UnZigZag(want[k]) & 0xFFFF, (v - previous) & 0xFFFF) << k;
+    previous = v;
+  }
+}
+
 TEST(TexelPrediction, APlaneLeavesZeroResidualsInside) {
   const int t = 20;
   std::vector<int> texel(t * t);
