@@ -14,7 +14,8 @@
 
 namespace gaia {
 
-// Largest text message a page may send (a ViewerRequest), and largest HTTP request body.
+// Largest text message a page may send (a ViewerRequest; a create_identity with a photo may be
+// larger: kMaxViewerPhotoRequestBytes, viewer_socket.h), and largest HTTP request body.
 inline constexpr size_t kMaxViewerRequestBytes = 64 << 10;
 
 struct ViewerContext {

@@ -1,5 +1,7 @@
 #include "server/http/viewer_socket.h"
 
+#include <utility>
+
 #include <google/protobuf/util/json_util.h>
 
 #include "absl/strings/str_format.h"
@@ -11,8 +13,8 @@ namespace {
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;
 
-// The hard cap: Beast closes the socket (1009) past it.
-constexpr size_t kMaxViewerMessageBytes = 16 * kMaxViewerRequestBytes;
+// Messages are read in pieces of at most this size, so one over the limit is never held whole.
+constexpr size_t kReadPieceBytes = 256 << 10;
 // Receipt times kept for frames not rendered yet (LATEST drops most of them).
 constexpr size_t kMaxTrackedFrames = 256;
 
@@ -40,7 +42,7 @@ ViewerSocket::~ViewerSocket() {
 void ViewerSocket::Accept(const beast::http::request<beast::http::string_body>& upgrade) {
   beast::get_lowest_layer(ws_).expires_never();
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
-  ws_.read_message_max(kMaxViewerMessageBytes);
+  ws_.read_message_max(0);  // no cap in Beast (it would close the socket): OnRead drops and answers
   ws_.async_accept(upgrade, [self = shared_from_this()](beast::error_code ec) {
     if (ec) return;
     viewer::ViewerEvent event;
@@ -51,33 +53,47 @@ void ViewerSocket::Accept(const beast::http::request<beast::http::string_body>& 
 }
 
 void ViewerSocket::Read() {
-  ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, size_t) { self->OnRead(ec); });
+  ws_.async_read_some(buffer_, kReadPieceBytes,
+                      [self = shared_from_this()](beast::error_code ec, size_t bytes) { self->OnRead(ec, bytes); });
 }
 
-void ViewerSocket::OnRead(beast::error_code ec) {
-  if (ec) {  // closed by the page, or too big (Beast closed it)
+void ViewerSocket::OnRead(beast::error_code ec, size_t bytes) {
+  if (ec) {  // closed by the page, or not WebSocket
     closed_ = true;
     if (bridge_) bridge_->Cancel();
     return;
   }
-  const size_t size = buffer_.size();
-  if (!ws_.got_text()) {
-    SendError(grpc::INVALID_ARGUMENT, "message: binary messages are not accepted (send ViewerRequest JSON as text)");
-  } else if (size > kMaxViewerRequestBytes) {
-    SendError(grpc::INVALID_ARGUMENT,
-              absl::StrFormat("message: %d bytes, the limit is %d", size, kMaxViewerRequestBytes));
-  } else {
-    Handle(beast::buffers_to_string(buffer_.data()));
-  }
-  buffer_.consume(size);
+  message_bytes_ += bytes;
+  // Kept only while it can still be handled: text within the larger (photo) limit.
+  if (!ws_.got_text() || message_bytes_ > kMaxViewerPhotoRequestBytes) buffer_.consume(buffer_.size());
+  if (ws_.is_message_done()) OnMessage(std::exchange(message_bytes_, 0));
   Read();
 }
 
-void ViewerSocket::Handle(const std::string& text) {
+void ViewerSocket::OnMessage(size_t size) {
+  if (!ws_.got_text()) {
+    SendError(grpc::INVALID_ARGUMENT, "message: binary messages are not accepted (send ViewerRequest JSON as text)");
+  } else if (size > kMaxViewerPhotoRequestBytes) {
+    SendError(grpc::INVALID_ARGUMENT, absl::StrFormat("message: %d bytes, the limit is %d (a create_identity with a %d-byte photo)",
+                                                      size, kMaxViewerPhotoRequestBytes, kMaxPhotoBytes));
+  } else {
+    Handle(std::string_view(static_cast<const char*>(buffer_.data().data()), buffer_.size()), size);
+  }
+  buffer_.consume(buffer_.size());
+  if (size > kMaxViewerRequestBytes) buffer_.shrink_to_fit();  // a photo's megabytes are not kept
+}
+
+void ViewerSocket::Handle(std::string_view text, size_t size) {
   viewer::ViewerRequest request;
-  const auto parsed = google::protobuf::util::JsonStringToMessage(text, &request);
+  const auto parsed = google::protobuf::util::JsonStringToMessage(
+      google::protobuf::StringPiece(text.data(), text.size()), &request);
   if (!parsed.ok()) {
     return SendError(grpc::INVALID_ARGUMENT, "message: not a ViewerRequest: " + ToString(parsed.message()));
+  }
+  const bool photo = request.has_create_identity() && !request.create_identity().photo().empty();
+  if (size > kMaxViewerRequestBytes && !photo) {
+    return SendError(grpc::INVALID_ARGUMENT,
+                     absl::StrFormat("message: %d bytes, the limit is %d", size, kMaxViewerRequestBytes));
   }
   switch (request.request_case()) {
     case viewer::ViewerRequest::kConfig:
@@ -85,7 +101,7 @@ void ViewerSocket::Handle(const std::string& text) {
     case viewer::ViewerRequest::kFrame:
       return ForwardFrame(request.frame());
     case viewer::ViewerRequest::kCreateIdentity:
-      return CreateIdentity(request.create_identity());
+      return CreateIdentity(std::move(*request.mutable_create_identity()));
     default:
       return SendError(grpc::INVALID_ARGUMENT, "message: empty request (set config, frame or create_identity)");
   }
@@ -139,14 +155,14 @@ void ViewerSocket::ForwardFrame(const v1::FlameFrame& frame) {
   bridge_->Send(frame);
 }
 
-void ViewerSocket::CreateIdentity(const v1::IdentitySpec& spec) {
+void ViewerSocket::CreateIdentity(v1::IdentitySpec spec) {
   struct Call {
     grpc::ClientContext context;
     v1::CreateIdentityRequest request;
     v1::Identity response;
   };
   auto call = std::make_shared<Call>();
-  *call->request.mutable_spec() = spec;
+  *call->request.mutable_spec() = std::move(spec);
   context_.stub->async()->CreateIdentity(&call->context, &call->request, &call->response,
                                          [post = Poster(), call](grpc::Status status) {
                                            post([call, status](ViewerSocket& s) {

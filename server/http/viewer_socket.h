@@ -9,12 +9,15 @@
 //   frame            FlameFrame, validated here with the service's own ParamsFromFrame /
 //                    CameraFromProto (a bad one is an `error` event naming the field, and the
 //                    stream goes on), then forwarded latest-wins.
-//   create_identity  CreateIdentity on the service (content-addressed id) → `identity` event.
+//   create_identity  CreateIdentity on the service (content-addressed id) → `identity` event;
+//                    with `photo` (base64, the proto3 JSON of bytes) the service fits a photo
+//                    identity, exactly as over gRPC.
 //
 // The server sends ViewerEvents as text and, after each `frame` event, the image as one binary
 // message. Frames waiting to be sent are replaced by newer ones (latest-wins on the way out too).
-// Malformed JSON, binary messages and text over kMaxViewerRequestBytes are `error` events; a
-// message over 16 × that closes the socket (1009, message too big).
+// Malformed JSON, binary messages, text over kMaxViewerRequestBytes (other than a create_identity
+// with a photo) and text over kMaxViewerPhotoRequestBytes are `error` events and the socket stays
+// open: messages are read in pieces, and one over the limit is read to its end and dropped.
 #pragma once
 
 #include <chrono>
@@ -22,6 +25,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -29,9 +33,14 @@
 
 #include "server/http/animate_bridge.h"
 #include "server/http/viewer_context.h"
+#include "server/proto_convert.h"
 #include "viewer.pb.h"
 
 namespace gaia {
+
+// Largest create_identity with a photo: a kMaxPhotoBytes photo in base64, plus a request's worth
+// of JSON around it (14,046,552 bytes).
+inline constexpr size_t kMaxViewerPhotoRequestBytes = (kMaxPhotoBytes + 2) / 3 * 4 + kMaxViewerRequestBytes;
 
 class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
  public:
@@ -49,11 +58,12 @@ class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
   };
 
   void Read();
-  void OnRead(boost::beast::error_code ec);
-  void Handle(const std::string& text);
+  void OnRead(boost::beast::error_code ec, size_t bytes);
+  void OnMessage(size_t size);
+  void Handle(std::string_view text, size_t size);
   void StartStream(const v1::StreamConfig& config);
   void ForwardFrame(const v1::FlameFrame& frame);
-  void CreateIdentity(const v1::IdentitySpec& spec);
+  void CreateIdentity(v1::IdentitySpec spec);
 
   // A function, callable from gRPC's threads after the socket is gone, that runs `fn` on the io
   // thread if the socket still exists.
@@ -67,7 +77,8 @@ class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
 
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
   ViewerContext& context_;
-  boost::beast::flat_buffer buffer_;
+  boost::beast::flat_buffer buffer_;  // the message being read (emptied once it is over the limit)
+  size_t message_bytes_ = 0;           // of the message being read, so far
   std::deque<Outgoing> outbox_;
   Outgoing writing_;
   bool write_in_flight_ = false, writing_image_ = false, closed_ = false;

@@ -55,6 +55,10 @@ class ViewerSocketClient {
     ws_.write(boost::asio::buffer(text));
   }
   void Send(const nlohmann::json& request) { Send(request.dump()); }
+  void SendBinary(const std::string& bytes) {
+    ws_.binary(true);
+    ws_.write(boost::asio::buffer(bytes));
+  }
 
   // The next text message, parsed (images before it are skipped).
   nlohmann::json ReadEvent() {

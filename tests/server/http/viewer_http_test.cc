@@ -1,10 +1,16 @@
 // The viewer port of the real gaia-server without a browser: the embedded page, the demo track,
-// the .ply download, and the WebSocket protocol (docs/viewer.md) with its errors.
+// the .ply download, and the WebSocket protocol (docs/viewer.md) with its errors, its message
+// limits and identities from photos.
 #include <regex>
 #include <string>
 
+#include "absl/strings/escaping.h"
+#include "core/encode/image_encoder.h"
+#include "core/io/file_bytes.h"
 #include "core/io/ply.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "server/identity_id.h"
 #include "tests/server/http/viewer_client.h"
 #include "tests/server/server_process.h"
 #include "tests/test_util.h"
@@ -32,6 +38,11 @@ std::string CreateIdentity(ViewerSocketClient& socket, int seed) {
 
 json Config(const std::string& id, int size) {
   return {{"config", {{"identity_id", id}, {"output", {{"format", "JPEG"}, {"width", size}}}}}};
+}
+
+// A create_identity with `photo`'s bytes as the proto3 JSON of bytes (base64), as the page sends it.
+json PhotoRequest(const std::string& photo, int seed) {
+  return {{"create_identity", {{"seed", std::to_string(seed)}, {"shape", {0.5, -0.5}}, {"photo", absl::Base64Escape(photo)}}}};
 }
 
 TEST(ViewerHttp, ServesTheEmbeddedPageAndItsAssets) {
@@ -170,6 +181,74 @@ TEST(ViewerSocket, BadMessagesAreErrorsNamingTheFieldAndTheStreamGoesOn) {
 
   socket.Send(json{{"frame", {{"sequence", 42}}}});
   EXPECT_EQ(socket.ReadEvent("frame")["sequence"], "42") << "the stream survives bad messages";
+}
+
+TEST(ViewerSocket, CreatesPhotoIdentitiesLikeGrpcWithTheirProvenance) {
+  auto server = ServerProcess::StartWithViewer(kSmall);
+  ASSERT_TRUE(server);
+  ViewerSocketClient socket(server->http_port());
+  const std::string astronaut =
+      ReadFileBytes("/usr/lib/python3/dist-packages/skimage/data/astronaut.png", "test").value();
+  socket.Send(PhotoRequest(astronaut, 3));
+  const json identity = socket.ReadEvent("identity");
+  const std::string id = identity["id"];
+  EXPECT_EQ(identity["spec"]["photo_sha256"], Sha256Hex(astronaut));
+  EXPECT_EQ(identity["spec"].value("photo", ""), "") << "the photo is never echoed";
+  EXPECT_NE(id, CreateIdentity(socket, 3));
+
+  // The same identity creation as gRPC: the same seed and photo there give the same id (without
+  // the page's shape sliders: with a photo the fit gives β).
+  grpc::ClientContext context;
+  v1::CreateIdentityRequest request;
+  request.mutable_spec()->set_seed(3);
+  request.mutable_spec()->set_photo(astronaut);
+  v1::Identity over_grpc;
+  ASSERT_TRUE(server->Stub()->CreateIdentity(&context, request, &over_grpc).ok());
+  EXPECT_EQ(over_grpc.id(), id);
+
+  // Its frames on the socket carry the photo provenance.
+  socket.Send(Config(id, 64));
+  socket.ReadEvent("config");
+  socket.Send(json{{"frame", {{"sequence", 1}}}});
+  socket.ReadEvent("frame");
+  EXPECT_THAT(socket.ReadImage(), ::testing::HasSubstr("gaia:DerivedFromPhoto=\"true\""));
+
+  // No face: the service's error, naming spec.photo; the socket goes on.
+  const std::vector<float> grey(256 * 256 * 3, 0.5f);
+  std::string png;
+  ASSERT_TRUE(ImageEncoder().Encode(grey.data(), 256, 256, {.format = ImageFormat::kPng}, png).ok());
+  socket.Send(PhotoRequest(png, 3));
+  const json error = socket.ReadEvent("error");
+  EXPECT_EQ(error["message"], "spec.photo: no face found");
+  EXPECT_EQ(error["code"], 3) << "INVALID_ARGUMENT";
+  EXPECT_EQ(error["stream_ended"], false);
+  socket.Send(json{{"frame", {{"sequence", 2}}}});
+  EXPECT_EQ(socket.ReadEvent("frame")["sequence"], "2");
+}
+
+TEST(ViewerSocket, MessageLimitsAreErrorsNamingTheLimitAndTheSocketStaysOpen) {
+  auto server = ServerProcess::StartWithViewer(kSmall);
+  ASSERT_TRUE(server);
+  ViewerSocketClient socket(server->http_port());
+  // A photo over 10 MiB fits the socket's limit (its base64 plus JSON); the service refuses it.
+  socket.Send(PhotoRequest(std::string(10 * 1024 * 1024 + 1, 'x'), 1));
+  EXPECT_EQ(socket.ReadEvent("error")["message"], "spec.photo: 10485761 bytes, at most 10485760 (10 MiB)");
+  // Over the socket's limit: read to its end, dropped, answered.
+  const std::string huge = PhotoRequest(std::string(11 * 1024 * 1024, 'x'), 1).dump();
+  socket.Send(huge);
+  const json error = socket.ReadEvent("error");
+  EXPECT_EQ(error["message"], "message: " + std::to_string(huge.size()) +
+                                  " bytes, the limit is 14046552 (a create_identity with a 10485760-byte photo)");
+  EXPECT_EQ(error["code"], 3) << "INVALID_ARGUMENT";
+  // Only a photo may be over 64 KiB: a create_identity without one is not.
+  const std::string shapes = json{{"create_identity", {{"shape", std::vector<float>(20000, 0.5f)}}}}.dump();
+  socket.Send(shapes);
+  EXPECT_EQ(socket.ReadEvent("error")["message"], "message: " + std::to_string(shapes.size()) + " bytes, the limit is 65536");
+  // Binary messages are refused at any size.
+  socket.SendBinary(std::string(100000, '\0'));
+  EXPECT_EQ(socket.ReadEvent("error")["message"],
+            "message: binary messages are not accepted (send ViewerRequest JSON as text)");
+  EXPECT_TRUE(std::regex_match(CreateIdentity(socket, 5), std::regex("[0-9a-f]{64}"))) << "the socket goes on";
 }
 
 TEST(ViewerSocket, ServiceErrorsReachThePage) {
