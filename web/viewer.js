@@ -5,6 +5,7 @@
 
 const $ = (id) => document.getElementById(id);
 const kExprSliders = 10, kShapeSliders = 5, kLatencySamples = 200;
+const kMaxPhotoBytes = 10 * 1024 * 1024;  // IdentitySpec.photo's limit (docs/photo.md)
 
 const state = {
   expr: new Array(kExprSliders).fill(0), shape: new Array(kShapeSliders).fill(0),
@@ -15,6 +16,7 @@ const state = {
 const viewer = {               // read by the browser test (tests/server/http/browser/viewer_test.js)
   model: null, identityId: '', streaming: false, framesDisplayed: 0, lastSequence: -1, lastSent: 0,
   latencies: [], serverMs: [], errors: [], fps: 0, lastFormat: '',
+  streamIdentityId: '', displayedIdentityId: '',  // the identity of the accepted stream / of the frame shown
 };
 window.gaiaViewer = viewer;
 
@@ -133,6 +135,26 @@ function createIdentity() {
   send({ create_identity: { seed: String($('seed').value || 0), shape: state.shape } });
 }
 
+// The chosen file's bytes as base64 (the proto3 JSON of bytes) in IdentitySpec.photo; the server
+// fits the face and answers with an `identity` event, or an error naming spec.photo.
+function createFromPhoto() {
+  const file = $('photo').files[0];
+  if (!file) return setStatus('error: photo: choose a JPEG or PNG file first', true);
+  if (file.size === 0) return setStatus(`error: photo: ${file.name} is empty`, true);
+  if (file.size > kMaxPhotoBytes) {
+    return setStatus(`error: photo: ${file.name} is ${file.size} bytes, the limit is ${kMaxPhotoBytes} (10 MiB)`, true);
+  }
+  const reader = new FileReader();
+  reader.onerror = () => setStatus(`error: photo: ${file.name} could not be read (${reader.error})`, true);
+  reader.onload = () => {
+    const photo = reader.result.slice(reader.result.indexOf(',') + 1);  // data:<type>;base64,<photo>
+    setStatus('creating identity from photo…');
+    $('create-photo').disabled = true;
+    send({ create_identity: { seed: String($('seed').value || 0), shape: state.shape, photo } });
+  };
+  reader.readAsDataURL(file);
+}
+
 function onEvent(event) {
   if (event.model) {
     viewer.model = event.model;
@@ -142,9 +164,14 @@ function onEvent(event) {
     viewer.identityId = event.identity.id;
     $('identity').textContent = event.identity.id.slice(0, 16) + '…';
     $('identity').title = event.identity.id;
+    const photo = (event.identity.spec || {}).photo_sha256;
+    $('identity-source').textContent = photo ? 'from a photo' : '';
+    $('identity-source').title = photo ? `photo SHA-256 ${photo}` : '';
+    $('create-photo').disabled = false;
     startStream();
   } else if (event.config) {
     viewer.streaming = true;
+    viewer.streamIdentityId = event.config.identity_id;
     setStatus(`streaming ${event.config.output.width}×${event.config.output.height} ${event.config.output.format}, ` +
               `${viewer.model.info.gaussians} Gaussians`);
     sendFrame();
@@ -152,6 +179,7 @@ function onEvent(event) {
     pendingInfo = event.frame;
   } else if (event.error) {
     viewer.errors.push(event.error.message);
+    $('create-photo').disabled = false;
     if (event.error.stream_ended) viewer.streaming = false;
     setStatus(`error: ${event.error.message}${event.error.stream_ended ? ' (stream ended: change a setting to retry)' : ''}`, true);
   }
@@ -163,7 +191,7 @@ function onEvent(event) {
 let drawn = Promise.resolve();
 
 function onImage(buffer) {
-  const info = pendingInfo;
+  const info = pendingInfo, identity = viewer.streamIdentityId;
   pendingInfo = null;
   if (!info) return;
   const type = info.format === 'PNG' ? 'image/png' : 'image/jpeg';
@@ -172,6 +200,7 @@ function onImage(buffer) {
     if (canvas.width !== bitmap.width) { canvas.width = bitmap.width; canvas.height = bitmap.height; }
     context2d.drawImage(bitmap, 0, 0);
     bitmap.close();
+    viewer.displayedIdentityId = identity;
     displayed(info);
   }).catch((e) => {
     viewer.errors.push(`frame ${info.sequence}: ${e.message || e}`);
@@ -266,6 +295,7 @@ function connect() {
 }
 
 $('create').addEventListener('click', createIdentity);
+$('create-photo').addEventListener('click', createFromPhoto);
 $('resolution').addEventListener('change', startStream);
 $('format').addEventListener('change', startStream);
 $('live').addEventListener('change', sendFrame);

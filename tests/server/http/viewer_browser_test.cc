@@ -3,8 +3,9 @@
 // installed with `npm ci` under GAIA_TEST_TMPDIR) against the real gaia-server. A missing
 // chromium, npm or node fails the test.
 //
-// Regenerate the README's screenshot:
+// Regenerate the README's screenshot and docs/viewer.md's of a photo identity:
 //   GAIA_VIEWER_SCREENSHOT=$PWD/docs/images/viewer.png build/release/tests/gaia_tests --gtest_filter='ViewerBrowser.*'
+//   GAIA_VIEWER_PHOTO_SCREENSHOT=$PWD/docs/images/viewer-photo.png build/release/tests/gaia_tests --gtest_filter='ViewerBrowser.*'
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -56,17 +57,26 @@ TEST(ViewerBrowser, SliderChangesTheImageAndTheFpsReadoutIsLive) {
   const fs::path scratch = ScratchDir();
   const char* wanted = std::getenv("GAIA_VIEWER_SCREENSHOT");
   const fs::path screenshot = wanted ? fs::path(wanted) : scratch / "viewer.png";
+  const char* wanted_photo = std::getenv("GAIA_VIEWER_PHOTO_SCREENSHOT");
+  const fs::path photo_screenshot = wanted_photo ? fs::path(wanted_photo) : scratch / "viewer-photo.png";
   const CommandResult run = RunCommand(
       "NODE_PATH=" + (node_dir / "node_modules").string() + " node",
       (kScriptDir / "viewer_test.js").string() + " --url " + server->url() + " --screenshot " + screenshot.string() +
-          " --profile " + (scratch / "chromium-profile").string());
+          " --profile " + (scratch / "chromium-profile").string() + " --photo-screenshot " +
+          photo_screenshot.string());
   std::cout << run.output;
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("ok: the displayed image changed after the slider moved"), std::string::npos);
   EXPECT_TRUE(std::regex_search(run.output, std::regex("ok: FPS readout is [1-9][0-9]* > 0")));
   EXPECT_TRUE(std::regex_search(run.output, std::regex("latency_ms median=[0-9.]+ p95=[0-9.]+ samples=40")));
+  // Create from photo: the astronaut gives a new identity on the canvas; no face and > 10 MiB are errors.
+  EXPECT_NE(run.output.find("ok: the photo identity is displayed (the canvas changed)"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(run.output, std::regex("photo_ms create=[0-9]+ first_frame=[0-9]+")));
+  EXPECT_NE(run.output.find("ok: no face: the status line shows \"error: spec.photo: no face found\""), std::string::npos);
+  EXPECT_NE(run.output.find("ok: the page did not send it"), std::string::npos);
   EXPECT_NE(run.output.rfind("viewer_test: ok"), std::string::npos);
   EXPECT_EQ(FileText(screenshot).substr(0, 8), "\x89PNG\r\n\x1a\n") << "a PNG screenshot at " << screenshot;
+  EXPECT_EQ(FileText(photo_screenshot).substr(0, 8), "\x89PNG\r\n\x1a\n") << "a PNG screenshot at " << photo_screenshot;
 }
 
 }  // namespace

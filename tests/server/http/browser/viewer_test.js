@@ -2,10 +2,14 @@
 // tests/server/http/viewer_browser_test.cc:
 //
 //   node viewer_test.js --url http://127.0.0.1:P/ --screenshot OUT.png --profile DIR [--samples N]
-//                       [--resolution R] [--continuous 1|0]
+//                       [--resolution R] [--continuous 1|0] [--photo FILE] [--photo-screenshot OUT.png]
 //
 // Asserts: the page loads and streams; moving a slider changes the displayed image; the FPS
-// readout is live and > 0; no page errors. Measures interaction latency (slider input event →
+// readout is live and > 0; no page errors. Then "Create from photo": FILE (default skimage's
+// astronaut) through the file input gives a new identity, streamed and displayed; a uniform grey
+// PNG gives an error naming spec.photo in the status line; a file over 10 MiB is refused by the
+// page without sending it; prints "photo_ms create=… first_frame=…" (click → identity event →
+// first frame of it displayed). Measures interaction latency (slider input event →
 // first displayed frame that reflects it) over N slider moves at R² (default: the page's 384²),
 // with continuous streaming on (default) or off, and prints "latency_ms median=… p95=…
 // samples=N resolution=R …" and the server's share (socket receipt → frame sent) as
@@ -104,6 +108,70 @@ async function timedMove(page, id, value) {
   await page.waitForFunction((n) => window.gaiaViewer.latencies.length > n, samples, { polling: 50 });
 }
 
+// "Create from photo" (Identity panel): a portrait, a photo without a face, a file over the limit.
+async function createFromPhoto(page, photoRequests) {
+  const photo = option('photo', '/usr/lib/python3/dist-packages/skimage/data/astronaut.png');
+  const photoScreenshot = option('photo-screenshot', '');
+  step('Reset the pose');
+  await page.click('#reset');
+  await nextFrame(page);
+  await nextFrame(page);  // rendered after the reset (continuous streaming)
+  const seedIdentity = await page.evaluate(() => window.gaiaViewer.identityId);
+  const seedImage = await canvasDigest(page);
+  await page.evaluate(() => {  // every status the page shows from now on
+    window.statusLog = [];
+    new MutationObserver(() => window.statusLog.push(document.getElementById('status').textContent))
+      .observe(document.getElementById('status'), { childList: true, characterData: true, subtree: true });
+  });
+
+  step(`Create from photo: ${photo}`);
+  await page.click('summary:has-text("Identity")');
+  await page.setInputFiles('#photo', photo);
+  const clicked = Date.now();
+  await page.click('#create-photo');
+  await page.waitForFunction((seed) => window.gaiaViewer.identityId !== seed, seedIdentity, { polling: 20 });
+  const created = Date.now();
+  step('wait for the photo identity\'s first displayed frame');
+  await page.waitForFunction(() => window.gaiaViewer.displayedIdentityId === window.gaiaViewer.identityId, null,
+                             { polling: 20 });
+  const shown = Date.now();
+  const identity = await page.evaluate(() => window.gaiaViewer.identityId);
+  check(/^[0-9a-f]{64}$/.test(identity) && identity !== seedIdentity, `a new identity from the photo (${identity.slice(0, 16)}…)`);
+  check((await page.evaluate(() => window.statusLog)).includes('creating identity from photo…'),
+        'the status said "creating identity from photo…" meanwhile');
+  check(await page.locator('#identity-source').textContent() === 'from a photo', 'the id is marked "from a photo"');
+  check(await canvasDigest(page) !== seedImage, 'the photo identity is displayed (the canvas changed)');
+  check(photoRequests() === 1, 'one create_identity with a photo was sent');
+  console.log(`photo_ms create=${created - clicked} first_frame=${shown - clicked}`);
+  await nextFrame(page);
+  if (photoScreenshot) await page.screenshot({ path: photoScreenshot });
+
+  step('Create from photo: a uniform grey PNG (no face)');
+  const grey = await page.evaluate(() => {
+    const c = Object.assign(document.createElement('canvas'), { width: 256, height: 256 });
+    const g = c.getContext('2d');
+    g.fillStyle = '#808080';
+    g.fillRect(0, 0, 256, 256);
+    return c.toDataURL('image/png').split(',')[1];
+  });
+  await page.setInputFiles('#photo', { name: 'grey.png', mimeType: 'image/png', buffer: Buffer.from(grey, 'base64') });
+  const errorsBefore = await page.evaluate(() => window.gaiaViewer.errors.length);
+  await page.click('#create-photo');
+  await page.waitForFunction((n) => window.gaiaViewer.errors.length > n, errorsBefore, { polling: 20 });
+  const noFace = await page.locator('#status').textContent();
+  check(noFace.startsWith('error: spec.photo: '), `no face: the status line shows "${noFace}"`);
+  check(await page.evaluate(() => window.gaiaViewer.identityId) === identity, 'the photo identity stays');
+  await nextFrame(page);
+  check(true, 'frames go on after the error');
+
+  step('Create from photo: a file over 10 MiB');
+  await page.setInputFiles('#photo', { name: 'big.png', mimeType: 'image/png', buffer: Buffer.alloc(10 * 1024 * 1024 + 1) });
+  await page.click('#create-photo');
+  const big = await page.locator('#status').textContent();
+  check(big === 'error: photo: big.png is 10485761 bytes, the limit is 10485760 (10 MiB)', `over 10 MiB: the status line shows "${big}"`);
+  check(photoRequests() === 2, 'the page did not send it (2 photo requests in all)');
+}
+
 async function main() {
   const url = option('url'), screenshot = option('screenshot'), profile = option('profile');
   const samples = Number(option('samples', '40'));
@@ -122,6 +190,10 @@ async function main() {
     const errors = [];
     page.on('pageerror', (e) => errors.push(String(e)));
     page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    let photoRequests = 0;  // create_identity messages with a photo the page sent
+    page.on('websocket', (ws) => ws.on('framesent', ({ payload }) => {
+      if (typeof payload === 'string' && payload.startsWith('{"create_identity"') && payload.includes('"photo":"')) ++photoRequests;
+    }));
 
     step('load the page');
     await page.goto(url);
@@ -204,8 +276,10 @@ async function main() {
     }
     await nextFrame(page);
     await page.screenshot({ path: screenshot });
-    check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
     check((await page.evaluate(() => window.gaiaViewer.errors)).length === 0, 'no error events from the server');
+
+    await createFromPhoto(page, () => photoRequests);
+    check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
     console.log('viewer_test: ok');
   } catch (e) {
     const page = context.pages()[0];
