@@ -111,7 +111,6 @@ void PeriodicMinMax(const float* v, size_t count, int period, float* lo, float* 
 // index in bits 31–30), the other three in order as 10 bits each over [−1/√2, 1/√2]. Selects, not
 // branches: which component is largest is as good as random from one Gaussian to the next.
 uint32_t PackRotation(const float* q) {
-  static constexpr int kKept[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
   int largest = 0;
   float magnitude = std::abs(q[0]);
   for (int i = 1; i < 4; ++i) {
@@ -121,11 +120,13 @@ uint32_t PackRotation(const float* q) {
   }
   const float sign = q[largest] < 0 ? -1.0f : 1.0f;
   const float scale = QuantizeScale(-kInvSqrt2, kInvSqrt2, kRotationMax);
-  uint32_t packed = static_cast<uint32_t>(largest) << 30;
-  for (int i = 0; i < 3; ++i) {
-    packed |= Quantize(sign * q[kKept[largest][i]], -kInvSqrt2, scale, kRotationMax) << (20 - 10 * i);
-  }
-  return packed;
+  uint32_t c[4];
+  for (int i = 0; i < 4; ++i) c[i] = Quantize(sign * q[i], -kInvSqrt2, scale, kRotationMax);
+  // The three besides `largest`, in order.
+  const uint32_t kept0 = largest == 0 ? c[1] : c[0];
+  const uint32_t kept1 = largest <= 1 ? c[2] : c[1];
+  const uint32_t kept2 = largest <= 2 ? c[3] : c[2];
+  return static_cast<uint32_t>(largest) << 30 | kept0 << 20 | kept1 << 10 | kept2;
 }
 void UnpackRotation(uint32_t packed, float* q) {
   const int largest = static_cast<int>(packed >> 30);
