@@ -190,9 +190,12 @@ absl::Status WriteAvatarRenders(const FitPhotoOptions& o, PhotoFit fit) {
       for (int x = 0; x < kSide; ++x) SetPixel(sheet, static_cast<int>(v) * kSide + x, y, PixelAt(image, x, y));
     }
   }
-  std::printf("fit-photo: avatar: %d photo texels (%d seen, %d mirrored), skin gain %.2f %.2f %.2f -> %s\n",
-              photo.texture.region_texels, photo.texture.seen_texels, photo.texture.mirrored_texels,
-              photo.texture.skin_gain.x(), photo.texture.skin_gain.y(), photo.texture.skin_gain.z(),
+  const IdentitySpec::PhotoAppearance& look = photo.appearance;
+  std::printf("fit-photo: avatar: %d photo texels (%d seen, %d mirrored), skin %.2f %.2f %.2f, hair %s%.2f %.2f %.2f, "
+              "skin gain %.2f %.2f %.2f -> %s\n",
+              photo.texture.region_texels, photo.texture.seen_texels, photo.texture.mirrored_texels, look.skin[0],
+              look.skin[1], look.skin[2], look.hair_seen ? "" : "(not seen, drawn kept) ", look.hair[0], look.hair[1],
+              look.hair[2], photo.texture.skin_gain.x(), photo.texture.skin_gain.y(), photo.texture.skin_gain.z(),
               o.avatar_dir.c_str());
   return WritePngDisplay(o.avatar_dir + "/sheet.png", sheet);
 }

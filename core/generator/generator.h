@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -45,6 +46,15 @@ struct IdentitySpec {
   // alone (a photo identity carries its fitted β; photo_identity.h). Not part of the id: only the
   // photo path clears it, and a photo's id hashes the photo.
   bool draw_shape = true;
+  // A photo identity's appearance as its photo shows it (photo_appearance.h): where set, the
+  // procedural generator paints skin and hair these colours (display RGB) instead of the drawn
+  // ones and grows no facial hair (the photo's is in its texture). Not part of the id, like
+  // draw_shape: it is a function of the photo, which the id hashes.
+  struct PhotoAppearance {
+    std::array<float, 3> skin{}, hair{};
+    bool hair_seen = false;  // false: the photo shows no hair above the face; keep the drawn colour
+  };
+  std::optional<PhotoAppearance> photo_appearance{};
 };
 
 // Per-identity state an expression branch precomputes once (e.g. the low-rank expression model,

@@ -159,12 +159,29 @@ ProceduralGenerator::ProceduralGenerator(std::shared_ptr<const AvatarRig> rig) :
   }
 }
 
+namespace {
+
+// The seed's traits with a photo's skin and hair colours, and no grown facial hair.
+IdentityTraits WithPhotoAppearance(IdentityTraits t, const std::optional<IdentitySpec::PhotoAppearance>& photo) {
+  if (!photo) return t;
+  t.skin = Vec3f(photo->skin[0], photo->skin[1], photo->skin[2]);
+  if (photo->hair_seen) {
+    t.hair = Vec3f(photo->hair[0], photo->hair[1], photo->hair[2]);
+    t.brow = 0.8f * t.hair;
+  }
+  t.beard = BeardStyle::kNone;
+  t.stubble = 0;
+  return t;
+}
+
+}  // namespace
+
 absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const IdentitySpec& spec,
                                                                         ThreadPool* pool) const {
   const HeadModel& head = *rig_->head;
   RETURN_IF_ERROR(ValidateSpec(spec, head));
   const uint64_t seed = spec.z.empty() ? spec.seed : SeedOfLatent(spec.z);
-  const IdentityTraits traits = DrawIdentityTraits(seed);
+  const IdentityTraits traits = WithPhotoAppearance(DrawIdentityTraits(seed), spec.photo_appearance);
   GeneratedIdentity out;
   // The seed's face, moved by the spec's β; or the spec's β alone (a photo's fitted shape).
   out.beta = spec.draw_shape ? DrawIdentityShape(head, traits, seed) : std::vector<float>(head.n_shape, 0.0f);

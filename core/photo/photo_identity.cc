@@ -1,5 +1,6 @@
 #include "core/photo/photo_identity.h"
 
+#include "core/photo/photo_appearance.h"
 #include "core/util/status_macros.h"
 
 namespace gaia {
@@ -17,6 +18,8 @@ absl::StatusOr<PhotoIdentity> CreatePhotoIdentityFromFit(const AvatarRig& rig, c
   out.fit = std::move(fit);
   spec.beta = out.fit.fit.params.shape;
   spec.draw_shape = false;  // the identity's shape is the fitted β alone, not added to the seed's
+  out.appearance = MeasurePhotoAppearance(out.fit.image, out.fit.face.landmarks);
+  spec.photo_appearance = out.appearance;
   ASSIGN_OR_RETURN(GeneratedIdentity generated, generator.GenerateIdentity(spec, pool));
   ASSIGN_OR_RETURN(out.texture, ApplyPhotoTexture(rig, generator.activation(), out.fit.image, out.fit.fit, generated.maps));
   out.identity = LiftIdentity(rig, generator.activation(), std::make_shared<const GeneratedIdentity>(std::move(generated)), pool);

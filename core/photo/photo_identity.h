@@ -29,6 +29,7 @@ struct PhotoIdentity {
   std::shared_ptr<const Identity> identity;
   PhotoFit fit;
   PhotoTextureReport texture;
+  IdentitySpec::PhotoAppearance appearance;  // the photo's skin and hair colours it was painted with
 };
 
 // Errors of the photo are INVALID_ARGUMENT prefixed by `field` (photo_fit.h).

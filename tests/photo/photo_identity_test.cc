@@ -1,8 +1,13 @@
 // FitPhoto and CreatePhotoIdentity on real photos (skimage) with face-api's installed nets: the
 // astronaut gives a frontal smiling fit and a photo identity (deterministic to the bit, the
-// fitted β, Ā changed only in colour); camera.png's face is below the 64 px limit; a face-less image,
-// corrupt bytes and a non-image are INVALID_ARGUMENT naming the field and the reason.
+// fitted β, Ā changed only in colour from the procedural identity painted in the photo's skin and
+// hair colours); camera.png's face is below the 64 px limit; a face-less image, corrupt bytes and
+// a non-image are INVALID_ARGUMENT naming the field and the reason. MeasurePhotoAppearance reads
+// the colours at the places the landmarks name (synthetic photos), and the procedural generator
+// paints them.
 #include "core/photo/photo_identity.h"
+
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <string>
@@ -14,6 +19,7 @@
 #include "core/generator/procedural_generator.h"
 #include "core/head/procedural_head.h"
 #include "core/io/file_bytes.h"
+#include "core/photo/photo_appearance.h"
 #include "gtest/gtest.h"
 
 namespace gaia {
@@ -78,7 +84,11 @@ TEST(CreatePhotoIdentity, DeterministicWithTheFittedShapeAndOnlyColourChanged) {
   }
   EXPECT_GT(a.texture.seen_texels, 1000);
   // Ā differs from the plain procedural identity's only in colour.
-  const GeneratedIdentity plain = generator.GenerateIdentity({.seed = 4, .beta = beta, .draw_shape = false}, nullptr).value();
+  EXPECT_TRUE(a.appearance.hair_seen);
+  const GeneratedIdentity plain =
+      generator
+          .GenerateIdentity({.seed = 4, .beta = beta, .draw_shape = false, .photo_appearance = a.appearance}, nullptr)
+          .value();
   ASSERT_EQ(plain.maps.values.size(), a.identity->generated->maps.values.size());
   size_t colour_changed = 0;
   for (size_t i = 0; i < plain.maps.values.size(); ++i) {
@@ -91,6 +101,73 @@ TEST(CreatePhotoIdentity, DeterministicWithTheFittedShapeAndOnlyColourChanged) {
     }
   }
   EXPECT_GT(colour_changed, 1000u);
+}
+
+// A synthetic photo: `skin` below the brows, `hair` from 40 px above them, landmarks of a face of
+// ~100 px whose brows sit at y = brow_y.
+struct SyntheticPhoto {
+  Rgb8Image image;
+  Landmarks68 landmarks;
+};
+SyntheticPhoto PaintedPhoto(std::array<uint8_t, 3> skin, std::array<uint8_t, 3> hair, double brow_y) {
+  SyntheticPhoto p;
+  p.image.width = p.image.height = 256;
+  p.image.rgb.resize(256 * 256 * 3);
+  for (int y = 0; y < 256; ++y) {
+    for (int x = 0; x < 256; ++x) {
+      const auto& c = y < brow_y - 40 ? hair : skin;
+      std::copy(c.begin(), c.end(), p.image.rgb.begin() + (y * 256 + x) * 3);
+    }
+  }
+  for (Vec2d& l : p.landmarks) l = Vec2d(128, brow_y + 50);
+  p.landmarks[36] = Vec2d(98, brow_y + 15);
+  p.landmarks[45] = Vec2d(158, brow_y + 15);
+  p.landmarks[19] = Vec2d(108, brow_y);
+  p.landmarks[24] = Vec2d(148, brow_y);
+  p.landmarks[30] = Vec2d(128, brow_y + 45);
+  p.landmarks[2] = Vec2d(80, brow_y + 50);
+  p.landmarks[14] = Vec2d(176, brow_y + 50);
+  p.landmarks[8] = Vec2d(128, brow_y + 100);
+  return p;
+}
+
+TEST(PhotoAppearance, ReadsTheSkinOnTheCheeksAndTheHairAboveTheBrows) {
+  const SyntheticPhoto p = PaintedPhoto({200, 150, 120}, {60, 40, 20}, 120);
+  const IdentitySpec::PhotoAppearance a = MeasurePhotoAppearance(p.image, p.landmarks);
+  const std::array<float, 3> skin = {200, 150, 120}, hair = {60, 40, 20};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_FLOAT_EQ(a.skin[k], skin[k] / 255.0f) << k;
+    EXPECT_FLOAT_EQ(a.hair[k], hair[k] / 255.0f) << k;
+  }
+  EXPECT_TRUE(a.hair_seen);
+  // Hair the colour of the skin (a bald head, a forehead): not seen as hair.
+  EXPECT_FALSE(MeasurePhotoAppearance(PaintedPhoto({200, 150, 120}, {205, 155, 125}, 120).image, p.landmarks).hair_seen);
+  // The brows near the top: the disk above them leaves the photo.
+  const SyntheticPhoto top = PaintedPhoto({200, 150, 120}, {60, 40, 20}, 45);
+  EXPECT_FALSE(MeasurePhotoAppearance(top.image, top.landmarks).hair_seen);
+}
+
+TEST(PhotoAppearance, TheProceduralGeneratorPaintsThePhotosColours) {
+  auto rig = BuildAvatarRig(std::make_shared<HeadModel>(ProceduralHead()), 64, 64).value();
+  ProceduralGenerator generator(rig);
+  IdentitySpec spec{.seed = 4};
+  GeneratedIdentity drawn = generator.GenerateIdentity(spec, nullptr).value();
+  spec.photo_appearance = IdentitySpec::PhotoAppearance{.skin = {0.9f, 0.1f, 0.1f}, .hair = {0.1f, 0.9f, 0.1f},
+                                                        .hair_seen = true};
+  GeneratedIdentity painted = generator.GenerateIdentity(spec, nullptr).value();
+  EXPECT_EQ(painted.beta, drawn.beta);  // the seed's shape
+  // The DC colour channels moved toward red on the face (a skin of red, the painter's detail on it).
+  double red_minus_green_drawn = 0, red_minus_green_painted = 0;
+  const ActivationConstants& k = generator.activation();
+  for (int texel = 0; texel < painted.maps.resolution * painted.maps.resolution; ++texel) {
+    if (!rig->masks.face[texel]) continue;
+    float a[kAttrColorChannels], b[kAttrColorChannels];
+    ActivateColor(drawn.maps.texel(texel) + kAttrColor, a, k);
+    ActivateColor(painted.maps.texel(texel) + kAttrColor, b, k);
+    red_minus_green_drawn += a[0] - a[1];
+    red_minus_green_painted += b[0] - b[1];
+  }
+  EXPECT_GT(red_minus_green_painted, red_minus_green_drawn + 100);
 }
 
 }  // namespace
