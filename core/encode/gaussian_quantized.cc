@@ -27,6 +27,8 @@ constexpr int kShFloats = 12;
 // The dynamic Gaussians' 8-bit channels, each a change from the identity's value: ln s (3),
 // opacity, canonical SH (12).
 constexpr int kChannels = 4 + kShFloats;
+// The zstd frames the encoder splits the body into (the decoder takes any number).
+constexpr int kZstdFrames = 2;
 constexpr float kInvSqrt2 = 0.70710678118654752f;
 constexpr uint32_t kRotationBits = 10;
 constexpr uint32_t kRotationMax = (1u << kRotationBits) - 1;
@@ -211,7 +213,8 @@ std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const 
 }
 
 struct GaussianQuantizedEncoder::Context {
-  ZSTD_CCtx* cctx = NewCompressor();
+  // The body is compressed as kZstdFrames frames of consecutive parts, concurrently on a pool.
+  ZSTD_CCtx* cctx[kZstdFrames] = {NewCompressor(), NewCompressor()};
   // The layout the prediction tables were built for.
   int resolution = -1;
   std::vector<int> texel, dynamic_index, above, dynamic_above;
@@ -220,8 +223,11 @@ struct GaussianQuantizedEncoder::Context {
   std::vector<uint8_t> largest;
   std::vector<float> deltas;                   // [kChannels, D]
   std::vector<uint8_t> codes[2];               // one channel, for each half of the channels
-  std::vector<uint8_t> packed;                 // the zstd frame
-  ~Context() { ZSTD_freeCCtx(cctx); }
+  std::vector<uint8_t> packed[kZstdFrames];    // the zstd frames
+  size_t packed_size[kZstdFrames] = {};
+  ~Context() {
+    for (ZSTD_CCtx* c : cctx) ZSTD_freeCCtx(c);
+  }
 
   void Prepare(const GaussianQuantizedLayout& layout) {
     if (layout.resolution == resolution && std::ranges::equal(layout.texel, texel) &&
@@ -387,13 +393,41 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const Canonica
   for (const DeltaLevels& l : levels) Put(out, l.step);
   for (const DeltaLevels& l : levels) Put(out, l.zero);
   Put(out, static_cast<uint32_t>(body_.size()));
-  // Into a buffer that keeps its size (a string would zero the bound on every frame).
-  c.packed.resize(std::max(c.packed.size(), ZSTD_compressBound(body_.size())));
-  const size_t packed = ZSTD_compress2(c.cctx, c.packed.data(), c.packed.size(), body_.data(), body_.size());
-  if (!ZSTD_isError(packed)) out.append(reinterpret_cast<const char*>(c.packed.data()), packed);
+  // Frame f holds bytes [f·B/F, (f + 1)·B/F) of the body, compressed into a buffer that keeps its
+  // size (a string would zero the bound on every frame).
+  auto compress = [&](int f, int) {
+    const size_t begin = body_.size() * f / kZstdFrames, end = body_.size() * (f + 1) / kZstdFrames;
+    std::vector<uint8_t>& packed = c.packed[f];
+    packed.resize(std::max(packed.size(), ZSTD_compressBound(end - begin)));
+    c.packed_size[f] = ZSTD_compress2(c.cctx[f], packed.data(), packed.size(), body_.data() + begin, end - begin);
+  };
+  if (pool != nullptr) {
+    pool->ParallelFor(kZstdFrames, compress);
+  } else {
+    for (int f = 0; f < kZstdFrames; ++f) compress(f, 0);
+  }
+  for (int f = 0; f < kZstdFrames; ++f) {
+    if (!ZSTD_isError(c.packed_size[f])) out.append(reinterpret_cast<const char*>(c.packed[f].data()), c.packed_size[f]);
+  }
 }
 
 namespace {
+
+// The summed content sizes of the zstd frames that make up `packed` exactly, or −1 where one is
+// not a frame or does not declare its size.
+int64_t ContentSizeOfFrames(std::string_view packed) {
+  int64_t total = 0;
+  if (packed.empty()) return -1;
+  while (!packed.empty()) {
+    const unsigned long long content = ZSTD_getFrameContentSize(packed.data(), packed.size());
+    const size_t frame = ZSTD_findFrameCompressedSize(packed.data(), packed.size());
+    if (content == ZSTD_CONTENTSIZE_UNKNOWN || content == ZSTD_CONTENTSIZE_ERROR || ZSTD_isError(frame)) return -1;
+    if (content > static_cast<unsigned long long>(INT32_MAX) - static_cast<unsigned long long>(total)) return -1;
+    total += static_cast<int64_t>(content);
+    packed.remove_prefix(frame);
+  }
+  return total;
+}
 
 // Strictly increasing and below `limit`.
 bool Increasing(const std::vector<int>& v, int64_t limit) {
@@ -495,8 +529,9 @@ absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, const Ga
                                             body_size, planes, n, d, coded, max_escapes));
   }
   const std::string_view packed = r.Rest();
-  const unsigned long long content = ZSTD_getFrameContentSize(packed.data(), packed.size());
-  if (content != body_size) return Invalid("frame", "zstd frame missing, corrupt or of the wrong size");
+  if (ContentSizeOfFrames(packed) != body_size) {
+    return Invalid("frame", "zstd frames missing, corrupt or of the wrong size");
+  }
   std::vector<uint8_t> body(body_size);
   const size_t got = ZSTD_decompress(body.data(), body.size(), packed.data(), packed.size());
   if (ZSTD_isError(got) || got != body_size) {
