@@ -326,6 +326,14 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
     packed.resize(ZSTD_compress(packed.data(), packed.size(), b.data(), b.size(), 1));
     return frame + packed;
   };
+  // The body as one zstd frame instead of the encoder's two: the same frame.
+  GaussianCloud two_frames, one_frame;
+  ASSERT_TRUE(ApplyGaussianQuantized(good, *part, two_frames).ok());
+  ASSERT_TRUE(ApplyGaussianQuantized(with_body(body), *part, one_frame).ok());
+  EXPECT_EQ(one_frame.positions, two_frames.positions);
+  EXPECT_EQ(one_frame.sh, two_frames.sh);
+  std::string extra_frame(ZSTD_compressBound(2), '\0');
+  extra_frame.resize(ZSTD_compress(extra_frame.data(), extra_frame.size(), "ab", 2, 1));
   std::string largest_7 = body;
   largest_7[3 * n + 2] = 7;
   for (const auto& [bytes, what] : std::vector<std::pair<std::string, std::string>>{
@@ -341,6 +349,8 @@ TEST(GaussianQuantized, MalformedBytesAreRejectedNamingTheProblem) {
            {std::string(good).replace(132, 4, std::string("\xFF\xFF\xFF\x7F", 4)), "two-byte escapes"},
            {good.substr(0, good.size() - 3), "zstd"},
            {corrupt, "zstd"},
+           {good + extra_frame, "zstd frames missing, corrupt or of the wrong size"},
+           {good + "junk", "zstd frames missing, corrupt or of the wrong size"},
            {with_body(largest_7), "rotation 2: largest component index 7 > 3"},
            {with_body(body + std::string(2, '\0')), "escapes, the planes name"},
            {with_body(body.substr(0, body.size() - 2)), "fewer escapes than the planes name"},
