@@ -421,7 +421,10 @@ int64_t ContentSizeOfFrames(std::string_view packed) {
   while (!packed.empty()) {
     const unsigned long long content = ZSTD_getFrameContentSize(packed.data(), packed.size());
     const size_t frame = ZSTD_findFrameCompressedSize(packed.data(), packed.size());
-    if (content == ZSTD_CONTENTSIZE_UNKNOWN || content == ZSTD_CONTENTSIZE_ERROR || ZSTD_isError(frame)) return -1;
+    if (content == ZSTD_CONTENTSIZE_UNKNOWN || content == ZSTD_CONTENTSIZE_ERROR || ZSTD_isError(frame) ||
+        frame == 0) {
+      return -1;
+    }
     if (content > static_cast<unsigned long long>(INT32_MAX) - static_cast<unsigned long long>(total)) return -1;
     total += static_cast<int64_t>(content);
     packed.remove_prefix(frame);
