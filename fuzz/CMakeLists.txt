@@ -64,7 +64,8 @@ gaia_fuzz_link(fuzz_request)
 
 # Raw Gaussian buffers (GAUSSIANS_F32/F16 and GAUSSIANS_Q): static parts and frames.
 add_executable(fuzz_gaussian_buffers gaussian_buffers_fuzz.cc ${PROJECT_SOURCE_DIR}/core/encode/gaussian_buffer.cc
-               ${PROJECT_SOURCE_DIR}/core/encode/gaussian_quantized.cc
+               ${PROJECT_SOURCE_DIR}/core/encode/gaussian_quantized.cc ${PROJECT_SOURCE_DIR}/core/encode/delta_channels.cc
+               ${PROJECT_SOURCE_DIR}/core/encode/zstd_frames.cc
                ${PROJECT_SOURCE_DIR}/core/encode/texel_prediction.cc ${PROJECT_SOURCE_DIR}/core/util/parallel.cc)
 target_link_libraries(fuzz_gaussian_buffers PRIVATE PkgConfig::ZSTD)
 gaia_fuzz_link(fuzz_gaussian_buffers)

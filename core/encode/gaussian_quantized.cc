@@ -1,9 +1,5 @@
 #include "core/encode/gaussian_quantized.h"
 
-// For ZSTD_c_literalCompressionMode (experimental in zstd 1.5; Debian 12 ships 1.5.4).
-#define ZSTD_STATIC_LINKING_ONLY
-#include <zstd.h>
-
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -13,7 +9,9 @@
 
 #include "absl/strings/str_format.h"
 #include "core/encode/byte_stream.h"
+#include "core/encode/delta_channels.h"
 #include "core/encode/texel_prediction.h"
+#include "core/encode/zstd_frames.h"
 #include "core/render/sh_rotation.h"
 
 namespace gaia {
@@ -54,59 +52,6 @@ uint32_t Quantize(float x, float lo, float scale, float levels) {
 }
 float Dequantize(uint32_t q, float lo, float hi, uint32_t levels) {
   return hi > lo ? lo + static_cast<float>(q) * ((hi - lo) / static_cast<float>(levels)) : lo;
-}
-
-// A channel's change Δ from the identity in 8 bits with 0 on a level (an unchanged value comes
-// back exactly): Δ = (c − zero)·step. The levels span [min(Δ, 0), max(Δ, 0)] with one to spare,
-// so that the zero code can be whole: step = (hi − lo)/254, zero = ⌈−lo/step⌉ ≤ 254.
-struct DeltaLevels {
-  float step = 0;
-  uint8_t zero = 0;
-};
-DeltaLevels LevelsOf(float lo, float hi) {
-  lo = std::min(lo, 0.0f);
-  hi = std::max(hi, 0.0f);
-  if (!(hi > lo)) return {};
-  const float step = (hi - lo) / 254;
-  return {step, static_cast<uint8_t>(std::min(254.0f, std::ceil(-lo / step)))};
-}
-uint8_t QuantizeDelta(float delta, float inverse_step, float zero) {
-  return static_cast<uint8_t>(std::min(255.0f, std::max(0.0f, delta * inverse_step + zero + 0.5f)));  // NaN → 0
-}
-
-// The smallest and largest of v[0..n) with stride `period` (1 or 3): lane j of 24 keeps the
-// extremes of the values at j mod 24, so the loop vectorizes; then the lanes fold per phase.
-void PeriodicMinMax(const float* v, size_t count, int period, float* lo, float* hi) {
-  constexpr size_t kLanes = 24;
-  const size_t phases = static_cast<size_t>(period);
-  for (size_t a = 0; a < phases; ++a) lo[a] = hi[a] = a < count ? v[a] : 0.0f;
-  if (count < kLanes) {
-    for (size_t i = 0; i < count; ++i) {
-      lo[i % phases] = std::min(lo[i % phases], v[i]);
-      hi[i % phases] = std::max(hi[i % phases], v[i]);
-    }
-    return;
-  }
-  float lane_lo[kLanes], lane_hi[kLanes];
-  for (size_t j = 0; j < kLanes; ++j) lane_lo[j] = lane_hi[j] = v[j];
-  const size_t blocks = count / kLanes * kLanes;
-  for (size_t i = 0; i < blocks; i += kLanes) {
-    for (size_t j = 0; j < kLanes; ++j) {
-      lane_lo[j] = v[i + j] < lane_lo[j] ? v[i + j] : lane_lo[j];
-      lane_hi[j] = lane_hi[j] < v[i + j] ? v[i + j] : lane_hi[j];
-    }
-  }
-  // The tail as the last whole block (values seen twice change no extreme).
-  for (size_t j = 0; j < kLanes; ++j) {
-    const float x = v[count - kLanes + j];
-    const size_t lane = (count - kLanes + j) % kLanes;
-    lane_lo[lane] = std::min(lane_lo[lane], x);
-    lane_hi[lane] = std::max(lane_hi[lane], x);
-  }
-  for (size_t j = 0; j < kLanes; ++j) {
-    lo[j % phases] = std::min(lo[j % phases], lane_lo[j]);
-    hi[j % phases] = std::max(hi[j % phases], lane_hi[j]);
-  }
 }
 
 // Smallest three: the largest |component| (the first of equals) made positive and dropped (its
@@ -179,22 +124,6 @@ bool AllFinite(const float* v, size_t n) {
   return true;
 }
 
-// Level 1's fast strategy made faster on the planes' noise-like low bytes, where matches are
-// rare: a small hash table (2^10), matches of 7 bytes or more, and a search that skips ahead
-// fast where it finds none (targetLength, ZSTD_fast's acceleration), with the literals still
-// Huffman-coded. Measured on a T = 256 body: 1.37 → 0.61 ms, 247 → 259 KB. With the frame's
-// content size and checksum (corrupt bytes are caught).
-ZSTD_CCtx* NewCompressor() {
-  ZSTD_CCtx* c = ZSTD_createCCtx();
-  ZSTD_CCtx_setParameter(c, ZSTD_c_compressionLevel, 1);
-  ZSTD_CCtx_setParameter(c, ZSTD_c_hashLog, 10);
-  ZSTD_CCtx_setParameter(c, ZSTD_c_minMatch, 7);
-  ZSTD_CCtx_setParameter(c, ZSTD_c_targetLength, 24);
-  ZSTD_CCtx_setParameter(c, ZSTD_c_literalCompressionMode, ZSTD_ps_enable);
-  ZSTD_CCtx_setParameter(c, ZSTD_c_checksumFlag, 1);
-  return c;
-}
-
 }  // namespace
 
 std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const GaussianQuantizedLayout& layout) {
@@ -214,7 +143,7 @@ std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const 
 
 struct GaussianQuantizedEncoder::Context {
   // The body is compressed as kZstdFrames frames of consecutive parts, concurrently on a pool.
-  ZSTD_CCtx* cctx[kZstdFrames] = {NewCompressor(), NewCompressor()};
+  ZstdCompressor cctx[kZstdFrames] = {NewFastCompressor(), NewFastCompressor()};
   // The layout the prediction tables were built for.
   int resolution = -1;
   std::vector<int> texel, dynamic_index, above, dynamic_above;
@@ -223,11 +152,8 @@ struct GaussianQuantizedEncoder::Context {
   std::vector<uint8_t> largest;
   std::vector<float> deltas;                   // [kChannels, D]
   std::vector<uint8_t> codes[2];               // one channel, for each half of the channels
-  std::vector<uint8_t> packed[kZstdFrames];    // the zstd frames
-  size_t packed_size[kZstdFrames] = {};
-  ~Context() {
-    for (ZSTD_CCtx* c : cctx) ZSTD_freeCCtx(c);
-  }
+  std::vector<uint8_t> scratch[kZstdFrames];   // zstd's output buffers
+  std::string packed[kZstdFrames];             // the zstd frames
 
   void Prepare(const GaussianQuantizedLayout& layout) {
     if (layout.resolution == resolution && std::ranges::equal(layout.texel, texel) &&
@@ -265,17 +191,8 @@ struct GaussianQuantizedEncoder::Context {
     const size_t d = dynamic_index.size();
     DynamicDeltas(current, identity, first, last);
     std::vector<uint8_t>& q = codes[first == 0 ? 0 : 1];
-    q.resize(d);
     for (int k = first; k < last; ++k) {
-      const float* delta = deltas.data() + k * d;
-      float lo, hi;
-      PeriodicMinMax(delta, d, 1, &lo, &hi);
-      levels[k] = LevelsOf(lo, hi);
-      if (!(levels[k].step > 0)) continue;
-      const float inverse_step = 1.0f / levels[k].step;
-      const float zero = levels[k].zero;
-      for (size_t i = 0; i < d; ++i) q[i] = QuantizeDelta(delta[i], inverse_step, zero);
-      PredictResiduals(q, dynamic_above, std::span<uint8_t>(planes + k * d, d));
+      levels[k] = PutDeltaChannel(std::span<const float>(deltas.data() + k * d, d), dynamic_above, q, planes + k * d);
     }
   }
 
@@ -393,44 +310,21 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const Canonica
   for (const DeltaLevels& l : levels) Put(out, l.step);
   for (const DeltaLevels& l : levels) Put(out, l.zero);
   Put(out, static_cast<uint32_t>(body_.size()));
-  // Frame f holds bytes [f·B/F, (f + 1)·B/F) of the body, compressed into a buffer that keeps its
-  // size (a string would zero the bound on every frame).
+  // Frame f holds bytes [f·B/F, (f + 1)·B/F) of the body.
   auto compress = [&](int f, int) {
     const size_t begin = body_.size() * f / kZstdFrames, end = body_.size() * (f + 1) / kZstdFrames;
-    std::vector<uint8_t>& packed = c.packed[f];
-    packed.resize(std::max(packed.size(), ZSTD_compressBound(end - begin)));
-    c.packed_size[f] = ZSTD_compress2(c.cctx[f], packed.data(), packed.size(), body_.data() + begin, end - begin);
+    c.packed[f].clear();
+    AppendCompressed(c.cctx[f].get(), body_.data() + begin, end - begin, c.scratch[f], c.packed[f]);
   };
   if (pool != nullptr) {
     pool->ParallelFor(kZstdFrames, compress);
   } else {
     for (int f = 0; f < kZstdFrames; ++f) compress(f, 0);
   }
-  for (int f = 0; f < kZstdFrames; ++f) {
-    if (!ZSTD_isError(c.packed_size[f])) out.append(reinterpret_cast<const char*>(c.packed[f].data()), c.packed_size[f]);
-  }
+  for (const std::string& p : c.packed) out.append(p);
 }
 
 namespace {
-
-// The summed content sizes of the zstd frames that make up `packed` exactly, or −1 where one is
-// not a frame or does not declare its size.
-int64_t ContentSizeOfFrames(std::string_view packed) {
-  int64_t total = 0;
-  if (packed.empty()) return -1;
-  while (!packed.empty()) {
-    const unsigned long long content = ZSTD_getFrameContentSize(packed.data(), packed.size());
-    const size_t frame = ZSTD_findFrameCompressedSize(packed.data(), packed.size());
-    if (content == ZSTD_CONTENTSIZE_UNKNOWN || content == ZSTD_CONTENTSIZE_ERROR || ZSTD_isError(frame) ||
-        frame == 0) {
-      return -1;
-    }
-    if (content > static_cast<unsigned long long>(INT32_MAX) - static_cast<unsigned long long>(total)) return -1;
-    total += static_cast<int64_t>(content);
-    packed.remove_prefix(frame);
-  }
-  return total;
-}
 
 // Strictly increasing and below `limit`.
 bool Increasing(const std::vector<int>& v, int64_t limit) {
@@ -531,14 +425,9 @@ absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, const Ga
                                             "and up to %d two-byte escapes",
                                             body_size, planes, n, d, coded, max_escapes));
   }
-  const std::string_view packed = r.Rest();
-  if (ContentSizeOfFrames(packed) != body_size) {
-    return Invalid("frame", "zstd frames missing, corrupt or of the wrong size");
-  }
-  std::vector<uint8_t> body(body_size);
-  const size_t got = ZSTD_decompress(body.data(), body.size(), packed.data(), packed.size());
-  if (ZSTD_isError(got) || got != body_size) {
-    return Invalid("frame", absl::StrFormat("zstd: %s", ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short body"));
+  std::vector<uint8_t> body;
+  if (absl::Status inflated = DecompressFrames(r.Rest(), body_size, body); !inflated.ok()) {
+    return Invalid("frame", std::string(inflated.message()));
   }
   std::vector<uint16_t> escapes((body_size - planes) / 2);
   std::memcpy(escapes.data(), body.data() + planes, 2 * escapes.size());  // little-endian
@@ -581,14 +470,11 @@ absl::StatusOr<uint64_t> ApplyGaussianQuantized(std::string_view bytes, const Ga
   std::vector<float> dynamic_sh(kShFloats * d);
   std::vector<uint8_t> codes(d);
   for (int k = 0; k < kChannels; ++k) {
-    if (step[k] > 0) {
-      ReconstructFromResiduals(std::span<const uint8_t>(in, d), part.dynamic_above, codes);
-      in += d;
-    } else {
-      std::fill(codes.begin(), codes.end(), zero[k]);
-    }
+    const DeltaLevels levels{step[k], zero[k]};
+    GetDeltaChannel(step[k] > 0 ? in : nullptr, part.dynamic_above, levels, codes);
+    if (step[k] > 0) in += d;
     for (size_t i = 0; i < d; ++i) {
-      const float delta = (static_cast<float>(codes[i]) - static_cast<float>(zero[k])) * step[k];
+      const float delta = DequantizeDelta(codes[i], levels);
       const size_t g = static_cast<size_t>(part.dynamic_index[i]);
       if (k < 3) {
         cloud.scales[3 * g + k] = identity.scales[3 * g + k] * std::exp(delta);
