@@ -38,6 +38,8 @@ absl::StatusOr<CommandLine> ParseCommandLine(const std::vector<std::string>& arg
     if (const size_t eq = name.find('='); eq != std::string::npos) {
       value = name.substr(eq + 1);
       name.resize(eq);
+    } else if (std::find(kSwitches.begin(), kSwitches.end(), name) != kSwitches.end()) {
+      value = "true";
     } else if (i + 1 < args.size()) {
       value = args[++i];
     } else {
@@ -65,6 +67,13 @@ absl::Status CommandLine::ExpectPositionals(size_t count, const std::string& wha
   if (positionals_.size() == count) return absl::OkStatus();
   return absl::InvalidArgumentError(
       absl::StrFormat("%s: expected %s, got %d argument(s)", command_, what, positionals_.size()));
+}
+
+absl::StatusOr<bool> CommandLine::Bool(const std::string& flag) const {
+  const std::optional<std::string> value = Value(flag);
+  if (!value || *value == "false" || *value == "0") return false;
+  if (*value == "true" || *value == "1") return true;
+  return absl::InvalidArgumentError(absl::StrFormat("--%s: expected true or false, got '%s'", flag, *value));
 }
 
 std::optional<std::string> CommandLine::Value(const std::string& flag) const {

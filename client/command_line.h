@@ -1,7 +1,7 @@
 // File: command_line.h
 //
 // The command line of gaia-client: `--name value` / `--name=value` flags (every flag takes a
-// value) anywhere, and positional arguments, the first of which is the command. Typed reads check
+// value, but the switches kSwitches, which may stand alone: `--render-local`) anywhere, and positional arguments, the first of which is the command. Typed reads check
 // ranges and name the flag; a flag the command does not know, one given twice or one without a
 // value is an error. Errors are usage errors (gaia-client exits 2 on them).
 //
@@ -22,6 +22,9 @@
 
 namespace gaia::client {
 
+// Flags that take no value (`--render-local`; `--render-local=false` turns one off).
+inline const std::vector<std::string> kSwitches = {"render-local", "neutral-appearance"};
+
 class CommandLine {
  public:
   const std::string& command() const { return command_; }
@@ -29,6 +32,8 @@ class CommandLine {
   const std::vector<std::string>& positionals() const { return positionals_; }
 
   bool Has(const std::string& flag) const { return flags_.count(flag) != 0; }
+  // A switch: false when absent, true alone or as =true/=1, false as =false/=0.
+  absl::StatusOr<bool> Bool(const std::string& flag) const;
   // INVALID_ARGUMENT "create-identity: unknown flag --gif" for a flag outside `allowed`.
   absl::Status AllowOnly(const std::vector<std::string>& allowed) const;
   // Exactly `count` positional arguments, described by `what` ("TRACK") in the error.

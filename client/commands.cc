@@ -13,7 +13,8 @@ std::string UsageText() {
   gaia-client [--server HOST:PORT] render [--identity ID | --seed S] [--params PARAMS.json]
       [--format jpeg|png|gaussians-f16|gaussians-f32|gaussians-q] [--resolution R] --out FILE
   gaia-client [--server HOST:PORT] replay TRACK [--identity ID | --seed S] [--out DIR]
-      [--format jpeg|png|gaussians-f16|gaussians-f32|gaussians-q] [--resolution R] [--fps F]
+      [--format jpeg|png|gaussians-f16|gaussians-f32|gaussians-q|rig [--render-local]]
+      [--neutral-appearance] [--resolution R] [--fps F]
       [--policy latest|lossless] [--contact-sheet FILE.png] [--gif FILE.gif]
       [--streams N --duration S]
   gaia-client make-demo-track OUT.npz [--seconds 6] [--fps 25]

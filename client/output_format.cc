@@ -6,7 +6,7 @@
 namespace gaia::client {
 
 const std::vector<std::string>& OutputFormatNames() {
-  static const std::vector<std::string> names = {"jpeg", "png", "gaussians-f16", "gaussians-f32", "gaussians-q"};
+  static const std::vector<std::string> names = {"jpeg", "png", "gaussians-f16", "gaussians-f32", "gaussians-q", "rig"};
   return names;
 }
 
@@ -16,6 +16,7 @@ absl::StatusOr<gaia::v1::OutputFormat> ParseOutputFormat(const std::string& name
   if (name == "gaussians-f16") return gaia::v1::GAUSSIANS_F16;
   if (name == "gaussians-f32") return gaia::v1::GAUSSIANS_F32;
   if (name == "gaussians-q") return gaia::v1::GAUSSIANS_Q;
+  if (name == "rig") return gaia::v1::RIG;
   return absl::InvalidArgumentError(absl::StrFormat(
       "--format: expected one of %s, got '%s'", absl::StrJoin(OutputFormatNames(), ", "), name));
 }
@@ -26,12 +27,14 @@ std::string OutputFormatName(gaia::v1::OutputFormat format) {
     case gaia::v1::GAUSSIANS_F16: return "gaussians-f16";
     case gaia::v1::GAUSSIANS_F32: return "gaussians-f32";
     case gaia::v1::GAUSSIANS_Q: return "gaussians-q";
+    case gaia::v1::RIG: return "rig";
     default: return "jpeg";
   }
 }
 
 bool IsImageFormat(gaia::v1::OutputFormat format) {
-  return format != gaia::v1::GAUSSIANS_F16 && format != gaia::v1::GAUSSIANS_F32 && format != gaia::v1::GAUSSIANS_Q;
+  return format != gaia::v1::GAUSSIANS_F16 && format != gaia::v1::GAUSSIANS_F32 && format != gaia::v1::GAUSSIANS_Q &&
+         format != gaia::v1::RIG;
 }
 
 std::string FrameFileExtension(gaia::v1::OutputFormat format) {

@@ -16,7 +16,7 @@
 
 namespace gaia::client {
 
-// "jpeg", "png", "gaussians-f16", "gaussians-f32".
+// "jpeg", "png", "gaussians-f16", "gaussians-f32", "gaussians-q", "rig".
 const std::vector<std::string>& OutputFormatNames();
 
 // INVALID_ARGUMENT "--format: expected one of ..., got 'gif'" for another name.
@@ -25,7 +25,7 @@ absl::StatusOr<gaia::v1::OutputFormat> ParseOutputFormat(const std::string& name
 // The --format name of a wire format (OUTPUT_FORMAT_UNSPECIFIED is JPEG).
 std::string OutputFormatName(gaia::v1::OutputFormat format);
 
-// JPEG and PNG (and unspecified) are images; the Gaussian formats are raw buffers.
+// JPEG and PNG (and unspecified) are images; the Gaussian formats and RIG are raw buffers.
 bool IsImageFormat(gaia::v1::OutputFormat format);
 
 // ".jpg", ".png" or ".bin".

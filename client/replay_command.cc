@@ -39,6 +39,8 @@ struct ReplayOptions {
   std::string gif;
   int streams = 1;
   double duration_s = 0;  // > 0: load mode
+  bool render_local = false;
+  bool neutral_appearance = false;
 };
 
 absl::Status CheckPictureFlag(const CommandLine& line, const std::string& flag,
@@ -48,9 +50,9 @@ absl::Status CheckPictureFlag(const CommandLine& line, const std::string& flag,
     return absl::InvalidArgumentError(absl::StrFormat("--%s: expected a %s file, got '%s'", flag,
                                                       extension, line.String(flag, "")));
   }
-  if (!IsImageFormat(format)) {
+  if (!IsImageFormat(format) && !line.Has("render-local")) {
     return absl::InvalidArgumentError(
-        absl::StrFormat("--%s: needs an image --format (jpeg or png)", flag));
+        absl::StrFormat("--%s: needs an image --format (jpeg or png) or --render-local", flag));
   }
   return absl::OkStatus();
 }
@@ -62,7 +64,7 @@ absl::Status ParseLoadFlags(const CommandLine& line, ReplayOptions& options) {
   ASSIGN_OR_RETURN(const int64_t streams, line.Int("streams", 1, 1, 1000));
   options.streams = static_cast<int>(streams);
   ASSIGN_OR_RETURN(options.duration_s, line.Double("duration", 0, 0.001, 86400));
-  for (const char* flag : {"out", "contact-sheet", "gif"}) {
+  for (const char* flag : {"out", "contact-sheet", "gif", "render-local"}) {
     if (line.Has(flag)) {
       return absl::InvalidArgumentError(
           absl::StrFormat("--%s: not available in load mode (--streams/--duration)", flag));
@@ -73,7 +75,8 @@ absl::Status ParseLoadFlags(const CommandLine& line, ReplayOptions& options) {
 
 absl::StatusOr<ReplayOptions> ParseReplayOptions(const CommandLine& line) {
   RETURN_IF_ERROR(line.AllowOnly({"server", "identity", "seed", "out", "format", "resolution",
-                                  "fps", "policy", "contact-sheet", "gif", "streams", "duration"}));
+                                  "fps", "policy", "contact-sheet", "gif", "streams", "duration",
+                                  "render-local", "neutral-appearance"}));
   RETURN_IF_ERROR(line.ExpectPositionals(1, "one TRACK (.npz, .jsonl or .csv)"));
   ReplayOptions options;
   options.server = line.String("server", kDefaultServer);
@@ -88,6 +91,11 @@ absl::StatusOr<ReplayOptions> ParseReplayOptions(const CommandLine& line) {
   const double default_fps = options.policy == gaia::v1::LOSSLESS ? 0.0 : kDefaultLatestFps;
   ASSIGN_OR_RETURN(options.fps, line.Double("fps", default_fps, 0, 1000));
   options.out_dir = line.String("out", "");
+  ASSIGN_OR_RETURN(options.render_local, line.Bool("render-local"));
+  if (options.render_local && options.format != gaia::v1::RIG) {
+    return absl::InvalidArgumentError("--render-local: needs --format rig (the client animates RIG streams)");
+  }
+  ASSIGN_OR_RETURN(options.neutral_appearance, line.Bool("neutral-appearance"));
   RETURN_IF_ERROR(CheckPictureFlag(line, "contact-sheet", ".png", options.format));
   RETURN_IF_ERROR(CheckPictureFlag(line, "gif", ".gif", options.format));
   options.contact_sheet = line.String("contact-sheet", "");
@@ -101,6 +109,7 @@ gaia::v1::StreamConfig MakeStreamConfig(const ReplayOptions& options,
   gaia::v1::StreamConfig config;
   config.set_identity_id(identity_id);
   *config.mutable_output() = MakeOutputConfig(options.format, options.resolution);
+  config.mutable_output()->set_neutral_appearance(options.neutral_appearance);
   config.set_policy(options.policy);
   config.set_expr_dim(expr_dim);
   return config;
@@ -121,7 +130,8 @@ absl::Status RunSingleStream(AvatarClient& client, const ReplayOptions& options,
   if (!options.out_dir.empty()) RETURN_IF_ERROR(MakeOutDir(options.out_dir));
   const FlameTrack& track = *plan.track;
   ReplayOutput output(
-      {options.format, options.out_dir, options.contact_sheet, options.gif, track.num_frames()});
+      {options.format, options.out_dir, options.contact_sheet, options.gif, track.num_frames(),
+       options.render_local});
   StreamCounters counters;
   ProgressBar bar([&] {
     const uint64_t received = counters.frames_received.load();
@@ -134,6 +144,7 @@ absl::Status RunSingleStream(AvatarClient& client, const ReplayOptions& options,
   if (!stats.ok()) return stats.status();
   RETURN_IF_ERROR(output.WritePictures(TrackFrameRate(track, options.fps)));
   std::printf("%s\n", FormatStatsLine(*stats).c_str());
+  if (options.render_local) std::printf("%s\n", output.LocalStatsLine().c_str());
   return absl::OkStatus();
 }
 

@@ -15,11 +15,12 @@ ReplayOutput::ReplayOutput(ReplayOutputOptions options)
     : options_(std::move(options)), gaussians_(options_.format) {
   if (!options_.contact_sheet.empty()) sheet_.emplace(options_.track_frames);
   if (!options_.gif.empty()) gif_frames_.emplace(options_.track_frames);
+  if (options_.render_local) local_.emplace();
 }
 
 std::string ReplayOutput::FramePath(uint64_t sequence) const {
   return (std::filesystem::path(options_.out_dir) /
-          absl::StrFormat("%06d%s", sequence, FrameFileExtension(options_.format)))
+          absl::StrFormat("%06d%s", sequence, local_ ? ".png" : FrameFileExtension(options_.format)))
       .string();
 }
 
@@ -31,12 +32,28 @@ absl::Status ReplayOutput::OnGaussianStatic(const std::string& payload) {
 
 absl::Status ReplayOutput::OnFrame(uint64_t sequence, const std::string& payload) {
   if (IsImageFormat(options_.format)) {
-    RETURN_IF_ERROR(KeepThumbnails(sequence, payload));
+    RETURN_IF_ERROR(KeepThumbnails(sequence, payload, FrameFileExtension(options_.format)));
   } else {
     RETURN_IF_ERROR(CheckGaussianFrame(sequence, payload));
   }
+  if (!local_) {
+    if (options_.out_dir.empty()) return absl::OkStatus();
+    return WriteFileAtomically(FramePath(sequence), payload, "--out");
+  }
+  ASSIGN_OR_RETURN(const std::string png, RenderLocally(sequence));
+  RETURN_IF_ERROR(KeepThumbnails(sequence, png, ".png"));
   if (options_.out_dir.empty()) return absl::OkStatus();
-  return WriteFileAtomically(FramePath(sequence), payload, "--out");
+  return WriteFileAtomically(FramePath(sequence), png, "--out");
+}
+
+absl::StatusOr<std::string> ReplayOutput::RenderLocally(uint64_t sequence) {
+  if (gaussians_.rig() == nullptr) {
+    return absl::InvalidArgumentError(absl::StrFormat("frame %d: --render-local needs a RIG stream", sequence));
+  }
+  return local_->Draw(*gaussians_.rig());
+}
+
+std::string ReplayOutput::LocalStatsLine() const { return local_ ? local_->StatsLine() : std::string();
 }
 
 absl::Status ReplayOutput::CheckGaussianFrame(uint64_t sequence, const std::string& payload) {
@@ -56,12 +73,13 @@ absl::Status ReplayOutput::CheckGaussianFrame(uint64_t sequence, const std::stri
   return absl::OkStatus();
 }
 
-absl::Status ReplayOutput::KeepThumbnails(uint64_t sequence, const std::string& payload) {
+absl::Status ReplayOutput::KeepThumbnails(uint64_t sequence, const std::string& payload,
+                                          const std::string& extension) {
   const bool for_sheet = sheet_.has_value() && sheet_->Wants(sequence);
   const bool for_gif = gif_frames_.has_value() && gif_frames_->Wants(sequence);
   if (!for_sheet && !for_gif) return absl::OkStatus();
   absl::StatusOr<Rgb8Image> image =
-      DecodeImage(payload, "frame" + FrameFileExtension(options_.format));
+      DecodeImage(payload, "frame" + extension);
   if (!image.ok()) {
     return absl::InvalidArgumentError(
         absl::StrFormat("frame %d: %s", sequence, image.status().message()));

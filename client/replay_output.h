@@ -18,6 +18,7 @@
 #include "client/replay_pictures.h"
 #include "client/stream_receiver.h"
 #include "client/gaussian_stream_decoder.h"
+#include "client/local_render.h"
 #include "gaia/v1/avatar.pb.h"
 
 namespace gaia::client {
@@ -28,6 +29,7 @@ struct ReplayOutputOptions {
   std::string contact_sheet;  // PNG path, or empty (image formats only)
   std::string gif;            // GIF path, or empty (image formats only)
   int64_t track_frames = 0;   // frames the replay sends (for the pictures' picks)
+  bool render_local = false;  // RIG: animate and render each frame here, DIR/000000.png …
 };
 
 class ReplayOutput : public StreamSink {
@@ -43,16 +45,21 @@ class ReplayOutput : public StreamSink {
   // Writes the contact sheet and the GIF (at the GIF's share of `frame_rate`), if asked for.
   // FAILED_PRECONDITION naming the flag if no frame arrived for them.
   absl::Status WritePictures(double frame_rate) const;
+  // --render-local: the local animate + render figures (LocalRender::StatsLine), else empty.
+  std::string LocalStatsLine() const;
 
  private:
   std::string FramePath(uint64_t sequence) const;
   absl::Status CheckGaussianFrame(uint64_t sequence, const std::string& payload);
-  absl::Status KeepThumbnails(uint64_t sequence, const std::string& payload);
+  absl::Status KeepThumbnails(uint64_t sequence, const std::string& payload, const std::string& extension);
+  // The locally rendered PNG of the frame just applied.
+  absl::StatusOr<std::string> RenderLocally(uint64_t sequence);
 
   ReplayOutputOptions options_;
   GaussianStreamDecoder gaussians_;
   std::optional<ContactSheetFrames> sheet_;
   std::optional<GifFrames> gif_frames_;
+  std::optional<LocalRender> local_;
 };
 
 }  // namespace gaia::client

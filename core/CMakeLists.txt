@@ -28,6 +28,7 @@ gaia_core_library(uv DEPS gaia_head)
 gaia_core_library(attributes DEPS gaia_uv)
 gaia_core_library(generator DEPS gaia_attributes)
 gaia_core_library(avatar DEPS gaia_generator)
+gaia_core_library(rig DEPS gaia_avatar gaia_encode)
 # oneDNN (libdnnl-dev) runs the neural generator's convolutions; Debian ships no CMake config.
 find_path(DNNL_INCLUDE_DIR dnnl.hpp REQUIRED)
 find_library(DNNL_LIBRARY dnnl REQUIRED)
@@ -44,4 +45,4 @@ find_package(Ceres REQUIRED)
 gaia_core_library(photo DEPS gaia_avatar gaia_face PRIVATE Ceres::ceres)
 
 add_library(gaia_core INTERFACE)
-target_link_libraries(gaia_core INTERFACE gaia_avatar gaia_encode gaia_photo)
+target_link_libraries(gaia_core INTERFACE gaia_avatar gaia_encode gaia_rig gaia_photo)

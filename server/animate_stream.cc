@@ -84,6 +84,7 @@ void StreamCore::AcceptConfig(const v1::StreamConfig& config) {
   identity_id_ = config.identity_id();
   session_.identity_id = identity_id_;
   session_.output = *output;
+  session_.expr_dim = expr_dim_;
   session_.camera = *camera;
   session_.encoding = runtime_.Encoding(identity_id_, *output);
   accepted_ = config;
@@ -145,6 +146,7 @@ Executor::Next StreamCore::Setup() {
   std::string static_payload;
   if (identity.ok()) {
     session_.avatar = runtime_.NewAvatar(*identity);
+    session_.avatar->SetExpressionAppearance(!session_.output.neutral_appearance);
     if (session_.output.gaussians()) static_payload = StaticGaussianPayload(session_);
   }
   std::lock_guard<std::mutex> lock(mu_);

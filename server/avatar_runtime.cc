@@ -122,7 +122,7 @@ void AvatarRuntime::FillModelInfo(v1::ModelInfo* out) const {
   out->set_max_resolution(options_.max_resolution);
   out->set_max_streams(options_.max_streams);
   out->set_max_message_bytes(options_.max_message_bytes);
-  for (v1::OutputFormat f : {v1::JPEG, v1::PNG, v1::GAUSSIANS_F32, v1::GAUSSIANS_F16, v1::GAUSSIANS_Q}) {
+  for (v1::OutputFormat f : {v1::JPEG, v1::PNG, v1::GAUSSIANS_F32, v1::GAUSSIANS_F16, v1::GAUSSIANS_Q, v1::RIG}) {
     out->add_output_formats(f);
   }
 }

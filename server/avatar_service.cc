@@ -150,13 +150,15 @@ grpc::ServerUnaryReactor* AvatarServiceImpl::Render(grpc::CallbackServerContext*
   auto camera = CameraFromProto(request->frame().camera(), output->width, output->height, runtime_.anchors(), "frame.camera");
   if (!camera.ok()) return Finished(ctx, ToGrpc(camera.status()));
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
-  runtime_.executor().Post([this, reactor, response, request, output = *output, params = *params, camera = *camera] {
+  runtime_.executor().Post([this, reactor, response, request, model_expr, output = *output, params = *params, camera = *camera] {
     auto identity = runtime_.IdentityFor(request->identity_id());
     if (!identity.ok()) return reactor->Finish(ToGrpc(identity.status()));
     StreamSession session;
     session.identity_id = request->identity_id();
     session.avatar = runtime_.NewAvatar(*identity);
+    session.avatar->SetExpressionAppearance(!output.neutral_appearance);
     session.output = output;
+    session.expr_dim = model_expr;
     session.camera = camera;
     session.encoding = runtime_.Encoding(session.identity_id, output);
     v1::Frame* frame = response->mutable_frame();

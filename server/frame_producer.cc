@@ -23,6 +23,19 @@ GaussianQuantizedLayout QuantizedLayout(const StreamSession& s) {
   return {rig.bindings->resolution, rig.bindings->texel, rig.expression_gaussians};
 }
 
+// RIG's dynamic Gaussians: those whose lift an expression can change (every one under AGORA's
+// composition, which recomposes them all).
+GaussianQuantizedLayout RigLayout(StreamSession& s) {
+  GaussianQuantizedLayout layout = QuantizedLayout(s);
+  if (s.avatar->composition() != Composition::kAgora) return layout;
+  if (s.every_gaussian.empty()) {
+    s.every_gaussian.resize(layout.texel.size());
+    for (size_t g = 0; g < s.every_gaussian.size(); ++g) s.every_gaussian[g] = static_cast<int>(g);
+  }
+  layout.dynamic_index = s.every_gaussian;
+  return layout;
+}
+
 }  // namespace
 
 GaussianDType DTypeOf(v1::OutputFormat format) {
@@ -38,7 +51,10 @@ absl::Status ProduceFrame(Executor& executor, StreamSession& s, const FlameParam
   if (s.output.gaussians()) {
     const auto start = Clock::now();
     const std::vector<int>& dynamic = s.avatar->rig().expression_gaussians;
-    if (s.output.format == v1::GAUSSIANS_Q) {
+    if (s.output.format == v1::RIG) {
+      s.rig.Encode(params, s.expr_dim, s.avatar->canonical(), s.avatar->identity().lifted, RigLayout(s),
+                   frame.sequence(), payload);
+    } else if (s.output.format == v1::GAUSSIANS_Q) {
       s.quantized.Encode(cloud, CanonicalOf(s.avatar->canonical()), CanonicalOf(s.avatar->identity().lifted),
                          QuantizedLayout(s), frame.sequence(), payload, executor.pool());
     } else {
@@ -77,6 +93,18 @@ std::string StaticGaussianPayload(StreamSession& s) {
   canonical.opacities = lifted.opacities;
   canonical.sh = lifted.sh;
   const std::vector<int>& dynamic = s.avatar->rig().expression_gaussians;
+  if (s.output.format == v1::RIG) {
+    const Avatar& avatar = *s.avatar;
+    return EncodeRigStatic({.head = avatar.rig().head.get(),
+                            .beta = avatar.identity().generated->beta,
+                            .rig = &avatar.rig(),
+                            .lifted = &lifted,
+                            .dynamic_index = RigLayout(s).dynamic_index,
+                            .expr_dim = s.expr_dim,
+                            .composition = avatar.composition(),
+                            .camera = s.camera,
+                            .background = s.output.background});
+  }
   if (s.output.format == v1::GAUSSIANS_Q) return EncodeGaussianQuantizedStatic(canonical, QuantizedLayout(s));
   return EncodeGaussianStatic(canonical, dynamic, DTypeOf(s.output.format));
 }

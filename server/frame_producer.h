@@ -18,6 +18,7 @@
 #include "core/encode/image_encoder.h"
 #include "core/render/camera.h"
 #include "core/render/render_types.h"
+#include "core/rig/rig_frame.h"
 #include "gaia/v1/avatar.pb.h"
 #include "server/executor.h"
 #include "server/proto_convert.h"
@@ -32,6 +33,9 @@ struct StreamSession {
   ImageEncoding encoding;
   RenderOutput render;
   GaussianQuantizedEncoder quantized;  // GAUSSIANS_Q
+  RigFrameEncoder rig;                 // RIG
+  int expr_dim = 0;                    // the stream's ψ components (RIG sends these)
+  std::vector<int> every_gaussian;     // RIG under AGORA's composition: the dynamic list
   v1::Frame frame;  // the frame being produced
 };
 

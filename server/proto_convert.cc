@@ -78,6 +78,7 @@ absl::StatusOr<OutputSpec> OutputFromProto(const v1::OutputConfig& p, const Serv
     }
     o.background[c] = p.background(c);
   }
+  o.neutral_appearance = p.neutral_appearance();
   return o;
 }
 
@@ -88,6 +89,7 @@ void OutputToProto(const OutputSpec& o, v1::OutputConfig* p) {
   p->set_jpeg_quality(o.jpeg_quality);
   p->clear_background();
   for (int c = 0; c < 3; ++c) p->add_background(o.background[c]);
+  p->set_neutral_appearance(o.neutral_appearance);
 }
 
 absl::StatusOr<Camera> CameraFromProto(const v1::Camera& p, int width, int height, const FaceAnchors& anchors,

@@ -30,8 +30,11 @@ struct OutputSpec {
   int width = 512, height = 512;
   int jpeg_quality = 90;
   Vec3f background = Vec3f::Ones();
+  bool neutral_appearance = false;
+  // Raw outputs: a static part once, then buffers (RIG's: parameters and lift changes).
   bool gaussians() const {
-    return format == v1::GAUSSIANS_F32 || format == v1::GAUSSIANS_F16 || format == v1::GAUSSIANS_Q;
+    return format == v1::GAUSSIANS_F32 || format == v1::GAUSSIANS_F16 || format == v1::GAUSSIANS_Q ||
+           format == v1::RIG;
   }
 };
 

@@ -1,5 +1,6 @@
 #include "core/avatar/avatar.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/avatar/skin.h"
@@ -38,6 +39,11 @@ Avatar::Avatar(std::shared_ptr<const AvatarRig> rig, std::shared_ptr<const Ident
   cloud_.sh = templ_.lifted.sh;
 }
 
+void Avatar::SetExpressionAppearance(bool on) {
+  if (!on) std::fill(delta_.values.begin(), delta_.values.end(), 0.0f);
+  expression_appearance_ = on;
+}
+
 void Avatar::SetFrame(const FlameParams& frame) {
   params_.expr = frame.expr;
   params_.eyelids = frame.eyelids;
@@ -62,7 +68,10 @@ const GaussianCloud& Avatar::Animate(const FlameParams& frame) {
   const AttributeMaps& mean = identity_->generated->maps;
   SetFrame(frame);
   Timed(timings_.lbs_ms, [&] { lbs_.Pose(params_, posed_); });
-  Timed(timings_.expression_ms, [&] { branch_->Generate(ExpressionInputOfFrame(), delta_); });
+  timings_.expression_ms = 0;
+  if (expression_appearance_) {
+    Timed(timings_.expression_ms, [&] { branch_->Generate(ExpressionInputOfFrame(), delta_); });
+  }
   if (composition_ == Composition::kAgora) {
     Timed(timings_.compose_ms, [&] { ComposeAgora(mean, delta_, *rig_, activation_, pool_, templ_.lifted); });
     timings_.lift_ms = 0;

@@ -55,6 +55,10 @@ class Avatar {
   // identity's). Returns the posed Gaussians, valid until the next call.
   const GaussianCloud& Animate(const FlameParams& frame);
 
+  // Off: the expression branch is not run and δA stays 0, so every Gaussian keeps the identity's
+  // appearance Ā and moves only with the head (LBS: ψ, jaw, eyelids, pose). On by default.
+  void SetExpressionAppearance(bool on);
+
   const GaussianCloud& cloud() const { return cloud_; }
   // The last frame's Gaussians before skinning (G_T's attributes: SH in canonical axes).
   const LiftedAttributes& canonical() const { return templ_.lifted; }
@@ -62,6 +66,7 @@ class Avatar {
   const AvatarTimings& timings() const { return timings_; }
   const Identity& identity() const { return *identity_; }
   const AvatarRig& rig() const { return *rig_; }
+  Composition composition() const { return composition_; }
 
  private:
   // This frame's parameters with the identity's β.
@@ -74,6 +79,7 @@ class Avatar {
   Composition composition_;
   SkinningOptions options_;
   ThreadPool* pool_;
+  bool expression_appearance_ = true;
   std::unique_ptr<ExpressionBranch> branch_;
   LbsEngine lbs_;
   FlameParams params_;          // the frame with the identity's β

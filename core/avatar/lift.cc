@@ -43,6 +43,9 @@ TemplateGaussians::TemplateGaussians(const Identity& identity, const AvatarRig& 
       lifted(identity.lifted),
       relifted(rig.expression_gaussians.size(), 0) {}
 
+TemplateGaussians::TemplateGaussians(const LiftedAttributes& lift)
+    : positions(3 * static_cast<size_t>(lift.size())), lifted(lift) {}
+
 void Lift(const AvatarRig& rig, const Identity& identity, const ComposedMaps& composed, const ActivationConstants& k,
           const Points3f& v_t, const SkinningOptions& skinning, ThreadPool* pool, TemplateGaussians& templ,
           GaussianCloud& cloud) {
@@ -62,15 +65,18 @@ void Lift(const AvatarRig& rig, const Identity& identity, const ComposedMaps& co
     }
   });
   // Eq. 9: μ_T = I'(V_T) + γ_p·tanh(I(A_p, t)), every Gaussian.
-  const UvBindings& b = *rig.bindings;
+  TemplatePositions(*rig.bindings, v_t, templ.lifted.offsets, pool, templ.positions);
+}
+
+void TemplatePositions(const UvBindings& b, const Points3f& v_t, const std::vector<float>& offsets, ThreadPool* pool,
+                       std::vector<float>& positions) {
   ForChunks(pool, b.size(), kGaussianChunk, [&](int begin, int end) {
     for (int g = begin; g < end; ++g) {
       const Eigen::Vector3i& v = b.vertices[g];
       const Vec3f& w = b.bary[g];
       const Vec3f mu_t = w[0] * v_t.row(v[0]).transpose() + w[1] * v_t.row(v[1]).transpose() +
-                         w[2] * v_t.row(v[2]).transpose() +
-                         Eigen::Map<const Vec3f>(templ.lifted.offsets.data() + 3 * g);
-      for (int i = 0; i < 3; ++i) templ.positions[3 * g + i] = mu_t[i];
+                         w[2] * v_t.row(v[2]).transpose() + Eigen::Map<const Vec3f>(offsets.data() + 3 * g);
+      for (int i = 0; i < 3; ++i) positions[3 * g + i] = mu_t[i];
     }
   });
 }

@@ -33,6 +33,8 @@ namespace gaia {
 // One stream's template Gaussians, reused frame after frame.
 struct TemplateGaussians {
   TemplateGaussians(const Identity& identity, const AvatarRig& rig);
+  // Starting from a lift alone (a RIG client's: no maps to relift from).
+  explicit TemplateGaussians(const LiftedAttributes& lift);
 
   std::vector<float> positions;  // [G, 3] μ_T
   LiftedAttributes lifted;       // [G] offset, s, q_T, o, SH: the identity's lift where A = Ā
@@ -47,5 +49,9 @@ struct TemplateGaussians {
 void Lift(const AvatarRig& rig, const Identity& identity, const ComposedMaps& composed, const ActivationConstants& k,
           const Points3f& v_t, const SkinningOptions& skinning, ThreadPool* pool, TemplateGaussians& templ,
           GaussianCloud& cloud);
+
+// Eq. 9 at every Gaussian: μ_T = I'(V_T) + offset (the lifted γ_p·tanh(I(A_p, t))), into `positions`.
+void TemplatePositions(const UvBindings& bindings, const Points3f& v_t, const std::vector<float>& offsets,
+                       ThreadPool* pool, std::vector<float>& positions);
 
 }  // namespace gaia

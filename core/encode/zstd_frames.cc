@@ -30,6 +30,16 @@ void AppendCompressed(ZSTD_CCtx_s* c, const uint8_t* data, size_t n, std::vector
   if (!ZSTD_isError(packed)) out.append(reinterpret_cast<const char*>(scratch.data()), packed);
 }
 
+void AppendCompressedAtLevel(const uint8_t* data, size_t n, int level, std::string& out) {
+  ZstdCompressor c(ZSTD_createCCtx());
+  ZSTD_CCtx_setParameter(c.get(), ZSTD_c_compressionLevel, level);
+  ZSTD_CCtx_setParameter(c.get(), ZSTD_c_checksumFlag, 1);
+  const size_t at = out.size();
+  out.resize(at + ZSTD_compressBound(n));
+  const size_t packed = ZSTD_compress2(c.get(), out.data() + at, out.size() - at, data, n);
+  out.resize(ZSTD_isError(packed) ? at : at + packed);
+}
+
 int64_t ContentSizeOfFrames(std::string_view packed) {
   int64_t total = 0;
   if (packed.empty()) return -1;

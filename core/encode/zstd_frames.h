@@ -38,6 +38,10 @@ ZstdCompressor NewFastCompressor();
 // sized buffer).
 void AppendCompressed(ZSTD_CCtx_s* c, const uint8_t* data, size_t n, std::vector<uint8_t>& scratch, std::string& out);
 
+// Appends data[0..n) as one zstd frame at `level` (default parameters, content size and checksum):
+// for parts sent once, where size matters more than time.
+void AppendCompressedAtLevel(const uint8_t* data, size_t n, int level, std::string& out);
+
 // The summed content sizes of the zstd frames that make up `packed` exactly, or −1 where one is
 // not a frame, does not declare its size or the sum exceeds INT32_MAX.
 int64_t ContentSizeOfFrames(std::string_view packed);

@@ -50,6 +50,11 @@ class LbsEngine {
 
   // `params` must be valid for the model (ValidateFlameParams).
   void Pose(const FlameParams& params, PosedHead& out);
+  // T + B_S(β) as Pose computes it (flat [V·3]), valid until the next call.
+  const Eigen::VectorXf& IdentityVertices(const std::vector<float>& beta) {
+    UpdateIdentity(beta);
+    return v_identity_;
+  }
 
  private:
   void UpdateIdentity(const std::vector<float>& beta);

@@ -12,6 +12,8 @@ bool ReadsMask(const BilinearTaps& taps, const TexelMask& mask) {
   return false;
 }
 
+}  // namespace
+
 void BindSkinning(const HeadModel& head, AvatarRig& rig) {
   const UvBindings& b = *rig.bindings;
   rig.blend_weights.resize(b.size());
@@ -36,8 +38,6 @@ void BindSkinning(const HeadModel& head, AvatarRig& rig) {
     if (l.squaredNorm() > 0.0f || r.squaredNorm() > 0.0f) rig.eyelids.push_back({g, l, r});
   }
 }
-
-}  // namespace
 
 std::shared_ptr<const AvatarRig> AssembleAvatarRig(std::shared_ptr<const HeadModel> head,
                                                    std::shared_ptr<const UvBindings> bindings,

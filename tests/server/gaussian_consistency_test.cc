@@ -18,7 +18,9 @@
 #include "core/head/face_anchors.h"
 #include "core/render/camera.h"
 #include "core/render/render_reference.h"
+#include "core/rig/rig_animator.h"
 #include "gtest/gtest.h"
+#include "tests/server/animate_client.h"
 #include "tests/server/server_process.h"
 #include "tests/uv/uv_test_support.h"
 // OpenImageIO after protobuf (OIIO's byte-swap macros break protobuf's port.h).
@@ -184,6 +186,68 @@ TEST(GaussianConsistency, QuantizedBuffersRenderToTheServersPngWithin45Db) {
   double sum = 0;
   for (size_t i = 0; i < got.size(); ++i) sum += std::pow((int{got[i]} - int{png[i]}) / 255.0, 2);
   EXPECT_GE(10 * std::log10(got.size() / sum), 45.0);
+}
+
+// RIG from the server: the client animates the static part with the frame (RigAnimator) and gets
+// GAUSSIANS_F32's Gaussians of the same frame (positions within 1e-6 m and the colour within the
+// frame's 8-bit steps, tests/rig/rig_test.cc has the exact bounds); drawn at the camera the static
+// part carries, they give the server's PNG within 45 dB PSNR.
+TEST(GaussianConsistency, RigAnimatedByTheClientGivesTheServersGaussiansAndPng) {
+  auto server = ServerProcess::Start({"--uv-resolution", std::to_string(kUv), "--threads", "2"});
+  ASSERT_NE(server, nullptr);
+  auto stub = server->Stub();
+  const std::string id = Create(*stub, 23);
+  const v1::FlameFrame frame = TurnedFrame(-0.2f, 0.1f, 0.2f);
+  const std::vector<unsigned char> png = DecodePng(Render(*stub, id, frame, v1::PNG).frame().payload());
+  const v1::RenderResponse f32 = Render(*stub, id, frame, v1::GAUSSIANS_F32);
+  auto f32_part = DecodeGaussianStatic(f32.gaussian_static().payload());
+  ASSERT_TRUE(f32_part.ok()) << f32_part.status();
+  ASSERT_TRUE(ApplyGaussianDynamic(f32.frame().payload(), f32_part->dynamic_index, f32_part->cloud).ok());
+  const GaussianCloud& expected = f32_part->cloud;
+
+  // Over Animate (the static part is chunked: at T = 64 it is 4.9 MB, most of it the ψ bases).
+  v1::StreamConfig config;
+  config.set_identity_id(id);
+  *config.mutable_camera() = frame.camera();
+  config.mutable_output()->set_format(v1::RIG);
+  config.mutable_output()->set_width(kWidth);
+  config.mutable_output()->set_height(kHeight);
+  for (float b : kBackground) config.mutable_output()->add_background(b);
+  config.set_policy(v1::LOSSLESS);
+  v1::FlameFrame plain = frame;
+  plain.clear_camera();
+  const AnimateResult rig = Animate(*stub, config, {plain});
+  ASSERT_TRUE(rig.status.ok()) << rig.status.error_message();
+  ASSERT_EQ(rig.frames.size(), 1u);
+  EXPECT_LE(rig.frames[0].payload().size(), 100'000u);
+  auto part = DecodeRigStatic(rig.gaussian_static);
+  ASSERT_TRUE(part.ok()) << part.status();
+  EXPECT_EQ((*part)->camera.camera_from_world, TestCamera().camera_from_world);
+  RigAnimator animator(*part, nullptr);
+  ASSERT_TRUE(animator.Apply(rig.frames[0].payload()).ok());
+  const GaussianCloud& got = animator.cloud();
+  ASSERT_EQ(got.size(), expected.size());
+  float position = 0, dc = 0;
+  for (size_t i = 0; i < got.positions.size(); ++i) position = std::max(position, std::abs(got.positions[i] - expected.positions[i]));
+  for (int g = 0; g < got.size(); ++g) {
+    for (int c = 0; c < 3; ++c) dc = std::max(dc, std::abs(got.sh[12 * g + c] - expected.sh[12 * g + c]));
+  }
+  EXPECT_LE(position, 1e-6f);
+  EXPECT_LE(dc, 0.01f);
+
+  const std::vector<unsigned char> drawn = RenderToBytes(got);
+  ASSERT_EQ(drawn.size(), png.size());
+  double sum = 0;
+  for (size_t i = 0; i < drawn.size(); ++i) sum += std::pow((int{drawn[i]} - int{png[i]}) / 255.0, 2);
+  EXPECT_GE(10 * std::log10(drawn.size() / std::max(sum, 1e-12)), 45.0);
+
+  // Without expression-dependent appearance every frame is the parameters alone.
+  config.mutable_output()->set_neutral_appearance(true);
+  const AnimateResult neutral = Animate(*stub, config, {plain, plain});
+  ASSERT_TRUE(neutral.status.ok()) << neutral.status.error_message();
+  EXPECT_TRUE(neutral.accepted.output().neutral_appearance());
+  ASSERT_EQ(neutral.frames.size(), 2u);
+  for (const v1::Frame& f : neutral.frames) EXPECT_LE(f.payload().size(), 1024u);
 }
 
 }  // namespace
