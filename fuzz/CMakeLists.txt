@@ -70,6 +70,14 @@ add_executable(fuzz_gaussian_buffers gaussian_buffers_fuzz.cc ${PROJECT_SOURCE_D
 target_link_libraries(fuzz_gaussian_buffers PRIVATE PkgConfig::ZSTD)
 gaia_fuzz_link(fuzz_gaussian_buffers)
 
+# RIG (core/rig): static parts and frames.
+add_executable(fuzz_rig rig_fuzz.cc ${PROJECT_SOURCE_DIR}/core/rig/rig_static.cc ${PROJECT_SOURCE_DIR}/core/rig/rig_frame.cc
+               ${PROJECT_SOURCE_DIR}/core/uv/skinning_bindings.cc ${PROJECT_SOURCE_DIR}/core/head/lbs.cc
+               ${PROJECT_SOURCE_DIR}/core/head/kinematics.cc ${PROJECT_SOURCE_DIR}/core/encode/delta_channels.cc
+               ${PROJECT_SOURCE_DIR}/core/encode/zstd_frames.cc ${PROJECT_SOURCE_DIR}/core/encode/texel_prediction.cc)
+target_link_libraries(fuzz_rig PRIVATE PkgConfig::ZSTD)
+gaia_fuzz_link(fuzz_rig)
+
 # Weight files (safetensors): the header JSON, dtypes, shapes and offsets.
 gaia_fuzz_parser(safetensors core/io/safetensors.h "ParseSafetensors(bytes)" ${PROJECT_SOURCE_DIR}/core/io/safetensors.cc)
 

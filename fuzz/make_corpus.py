@@ -117,6 +117,31 @@ def gaussians_q_frame(n, d):  # GAIAQD01 version 3: escaped residual planes, 8-b
             zstd(body))
 
 
+def rig_frame(n, d, e, body_channels):  # GAIARD01 version 1 (docs/gaussian-buffers.md, "RIG")
+    # The parameters, then channels `body_channels` coded (a step) over the D dynamic Gaussians.
+    params = [0.1 * (i + 1) for i in range(e)] + [0.2, 0.1] + [0.05, -0.1, 0.02] * 2 + [0.1, 0, 0] + [0] * 6 + [0.01] * 3
+    steps = [0.01 if k in body_channels else 0 for k in range(23)]
+    body = bytes((3 * i + 1) % 256 for i in range(len(body_channels) * d))
+    return (b"GAIARD01" + struct.pack("<4IQ", 1, n, d, e, 4) + struct.pack("<%df" % len(params), *params) +
+            struct.pack("<23f", *steps) + bytes([100] * 23) + struct.pack("<I", len(body)) + (zstd(body) if body else b""))
+
+
+def rig_static():  # GAIARS01 version 1: one triangle, N = 4 Gaussians on a 4 × 4 grid, D = 2, E = 2
+    n, d, t, v, e = 4, [1, 3], 4, 3, 2
+    header = (b"GAIARS01" + struct.pack("<8I", 1, n, len(d), t, v, e, 1, 1) + struct.pack("<2I", 16, 16) +
+              struct.pack("<4d", 20, 20, 8, 8) + struct.pack("<16d", 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 1) +
+              struct.pack("<3f", 1, 1, 1))
+    floats = ([0, 0, 0, 0.1, 0, 0, 0, 0.1, 0] + [0.01] * e * 3 * v + [0] * 36 * 3 * v + [1 / 3] * 5 * v +
+              [1, 0, 0, 0, 0] * v)
+    body = struct.pack("<%df" % len(floats), *floats) + struct.pack("<5i", -1, 0, 1, 1, 1)
+    body += struct.pack("<%df" % (6 * v), *([0.001] * 3 * v + [-0.001] * 3 * v))
+    body += struct.pack("<4I", 0, 1, 4, 5) + struct.pack("<12I", *([0, 1, 2] * n))
+    body += struct.pack("<12f", 1, 0, 0, 0.5, 0.5, 0, 0.2, 0.3, 0.5, 0, 0, 1)
+    lift = [0] * 3 * n + [0.01] * 3 * n + [1, 0, 0, 0] * n + [0.5] * n + [0.1] * 12 * n
+    body += struct.pack("<%df" % len(lift), *lift) + struct.pack("<2I", *d)
+    return header + zstd(body)
+
+
 def tfjs_weights(groups):
     """groups: [(paths, [(name, shape, dtype, quantization or None)], shard bytes)] → manifest NUL shard
     (the fuzz target hands the bytes after the NUL to every shard path)."""
@@ -205,6 +230,10 @@ def seeds():
     yield "gaussian_buffers", "f16_dynamic", gaussians_dynamic(8, 3, 2)
     yield "gaussian_buffers", "q_static", gaussians_q_static(8, [1, 4, 6], 4, [0, 1, 2, 4, 5, 6, 8, 9])
     yield "gaussian_buffers", "q_frame", gaussians_q_frame(8, 3)
+    # N = 4, D = 2, E = 2: the fixed static part of fuzz/rig_fuzz.cc.
+    yield "rig", "static", rig_static()
+    yield "rig", "frame_parameters_only", rig_frame(4, 2, 2, [])
+    yield "rig", "frame_dc_and_offset", rig_frame(4, 2, 2, [0, 11, 12])
     yield "tfjs_weights", "quantized_and_float", tfjs_weights([
         (["m.bin"], [("dense0/conv0/filters", (1, 1, 2, 2), "float32",
                       {"dtype": "uint8", "scale": 0.0048, "min": -0.58}),

@@ -11,6 +11,7 @@
 #include "core/encode/texel_prediction.h"
 #include "core/encode/zstd_frames.h"
 #include "core/head/lbs.h"
+#include "core/uv/skinning_bindings.h"
 
 namespace gaia {
 namespace {
@@ -234,7 +235,7 @@ absl::StatusOr<std::shared_ptr<const RigStatic>> DecodeRigStatic(std::string_vie
   if (absl::Status s = GetCamera(r, *part); !s.ok()) return s;
   const double need_bytes = BodyBytes(n, d, v, e, eyelids);
   if (need_bytes > kMaxBodyBytes) {
-    return Invalid(absl::StrFormat("N = %d, D = %d, V = %d, E = %d need %.0f bytes, more than %d", n, d, v, e,
+    return Invalid(absl::StrFormat("N = %d, D = %d, V = %d, E = %d need %.0f bytes, more than %.0f", n, d, v, e,
                                    need_bytes, kMaxBodyBytes));
   }
   const size_t need = static_cast<size_t>(need_bytes);

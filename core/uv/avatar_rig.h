@@ -59,10 +59,6 @@ std::shared_ptr<const AvatarRig> AssembleAvatarRig(std::shared_ptr<const HeadMod
                                                    std::shared_ptr<const UvBindings> bindings,
                                                    std::shared_ptr<const UvBindings> map_bindings);
 
-// Fills the skinning data of `rig` (blend_weights, single_joint, nearest_vertex, eyelids) from
-// its bindings and `head`'s weights and eyelid blendshapes.
-void BindSkinning(const HeadModel& head, AvatarRig& rig);
-
 // Rigs (and so bindings) built once per (head model, sample and map resolution) and shared;
 // thread-safe. The cache keeps each model alive while it holds its rig.
 class AvatarRigCache {

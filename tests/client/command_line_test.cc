@@ -24,6 +24,20 @@ TEST(ClientCommandLine, ParsesFlagsAnywhereAndPositionals) {
   EXPECT_TRUE(line->AllowOnly({"server", "fps", "shape"}).ok());
 }
 
+TEST(ClientCommandLine, SwitchesStandAlone) {
+  absl::StatusOr<CommandLine> line =
+      ParseCommandLine({"replay", "t.npz", "--render-local", "--out", "dir", "--neutral-appearance=false"});
+  ASSERT_TRUE(line.ok()) << line.status();
+  EXPECT_EQ(line->positionals(), std::vector<std::string>{"t.npz"});
+  EXPECT_TRUE(*line->Bool("render-local"));
+  EXPECT_EQ(line->String("out", ""), "dir");
+  EXPECT_FALSE(*line->Bool("neutral-appearance"));
+  EXPECT_FALSE(*line->Bool("absent"));
+  absl::StatusOr<CommandLine> bad = ParseCommandLine({"replay", "--render-local=maybe"});
+  ASSERT_TRUE(bad.ok());
+  EXPECT_EQ(bad->Bool("render-local").status().message(), "--render-local: expected true or false, got 'maybe'");
+}
+
 TEST(ClientCommandLine, ErrorsNameTheFlagAndTheLimit) {
   EXPECT_EQ(ParseCommandLine({"info", "--server"}).status().message(), "--server: missing value");
   EXPECT_EQ(ParseCommandLine({"info", "--fps", "1", "--fps=2"}).status().message(),
@@ -83,6 +97,9 @@ TEST(ClientCommandLine, BadCommandLinesExitTwoNamingTheFlag) {
       {{"replay", "t.npz", "--contact-sheet", "s.png", "--format", "gaussians-f16"},
        "--contact-sheet: needs an image --format"},
       {{"replay", "t.npz", "--streams", "4"}, "--streams: needs --duration"},
+      {{"replay", "t.npz", "--render-local", "--format", "gaussians-q"}, "--render-local: needs --format rig"},
+      {{"replay", "t.npz", "--format", "rig", "--render-local", "--streams", "2", "--duration", "1"},
+       "--render-local: not available in load mode"},
       {{"replay", "t.npz", "--streams", "0", "--duration", "5"}, "--streams: expected an integer"},
       {{"replay", "t.npz", "--duration", "5", "--out", "dir"}, "--out: not available in load mode"},
       {{"make-demo-track", "demo.npz", "--fps", "0"}, "--fps: expected a number in [1, 240]"},

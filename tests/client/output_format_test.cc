@@ -17,13 +17,16 @@ TEST(ClientOutputFormat, NamesMapToTheWireAndTheFiles) {
   EXPECT_EQ(*ParseOutputFormat("gaussians-f32"), gaia::v1::GAUSSIANS_F32);
   EXPECT_EQ(*ParseOutputFormat("gaussians-q"), gaia::v1::GAUSSIANS_Q);
   EXPECT_FALSE(IsImageFormat(gaia::v1::GAUSSIANS_Q));
+  EXPECT_EQ(*ParseOutputFormat("rig"), gaia::v1::RIG);
+  EXPECT_FALSE(IsImageFormat(gaia::v1::RIG));
+  EXPECT_EQ(FrameFileExtension(gaia::v1::RIG), ".bin");
   EXPECT_EQ(FrameFileExtension(gaia::v1::JPEG), ".jpg");
   EXPECT_EQ(FrameFileExtension(gaia::v1::PNG), ".png");
   EXPECT_EQ(FrameFileExtension(gaia::v1::GAUSSIANS_F16), ".bin");
   EXPECT_FALSE(IsImageFormat(gaia::v1::GAUSSIANS_F16));
   EXPECT_TRUE(IsImageFormat(gaia::v1::OUTPUT_FORMAT_UNSPECIFIED));
   EXPECT_EQ(ParseOutputFormat("webp").status().message(),
-            "--format: expected one of jpeg, png, gaussians-f16, gaussians-f32, gaussians-q, got 'webp'");
+            "--format: expected one of jpeg, png, gaussians-f16, gaussians-f32, gaussians-q, rig, got 'webp'");
   const gaia::v1::OutputConfig output = MakeOutputConfig(gaia::v1::PNG, 384);
   EXPECT_EQ(output.format(), gaia::v1::PNG);
   EXPECT_EQ(output.width(), 384);

@@ -1,6 +1,7 @@
 // The real gaia-client against the real gaia-server on loopback: the command forms scripts
 // depend on (create-identity prints the id; replay writes DIR/000000.jpg … and a stats line;
 // gaussians-f16 writes static.bin + per-frame buffers that decode; a contact sheet and a GIF).
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +75,36 @@ TEST(ClientIntegration, GaussianReplayWritesDecodableBuffers) {
   ASSERT_TRUE(seq.ok()) << seq.status();
   EXPECT_EQ(*seq, 3u);
   EXPECT_TRUE(ValidateGaussianCloud(part->cloud).ok());
+}
+
+// replay --format rig --render-local: the client animates and draws each frame itself, and its
+// pictures are the server's PNGs of the same track within 45 dB PSNR (the 8-bit change of the
+// expression's colour is all that differs); the local rate is reported.
+TEST(ClientIntegration, RigReplayRendersLocallyWhatTheServerDraws) {
+  auto server = ServerProcess::Start({"--uv-resolution", "64"});
+  ASSERT_NE(server, nullptr);
+  const auto dir = ScratchDir();
+  const std::string s = "--server " + server->address();
+  const std::string track = (dir / "track.npz").string();
+  ASSERT_EQ(RunClient("make-demo-track " + track + " --seconds 0.4").exit_code, 0);
+  const std::string common = " --seed 4 --resolution 96 --fps 0 --policy lossless --out ";
+  const CommandResult local = RunClient(s + " replay " + track + common + (dir / "local").string() +
+                                        " --format rig --render-local --contact-sheet " + (dir / "sheet.png").string());
+  ASSERT_EQ(local.exit_code, 0) << local.output;
+  EXPECT_THAT(local.output, ::testing::ContainsRegex("local: 10 frames, animate [0-9.]+ ms, render [0-9.]+ ms"));
+  const CommandResult served = RunClient(s + " replay " + track + common + (dir / "server").string() + " --format png");
+  ASSERT_EQ(served.exit_code, 0) << served.output;
+  for (const char* name : {"000000.png", "000006.png"}) {
+    SCOPED_TRACE(name);
+    auto a = ReadImage((dir / "local" / name).string());
+    auto b = ReadImage((dir / "server" / name).string());
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a->rgb.size(), b->rgb.size());
+    double sum = 0;
+    for (size_t i = 0; i < a->rgb.size(); ++i) sum += std::pow(a->rgb[i] - b->rgb[i], 2);
+    EXPECT_GE(10 * std::log10(a->rgb.size() / std::max(sum, 1e-12)), 45.0);
+  }
+  EXPECT_TRUE(ReadImage((dir / "sheet.png").string()).ok());
 }
 
 TEST(ClientIntegration, BadFlagsAndUnreachableServersFailClearly) {
