@@ -1,8 +1,11 @@
 // Raw Gaussian outputs of one avatar frame (procedural head and generator, tracked-looking frames,
 // one thread for the avatar): the encode cost per frame of each format and its bytes per frame
 // (counter bytes_per_frame), at T = 256 and 512. Formats: 0 GAUSSIANS_F32, 1 GAUSSIANS_F16,
-// 2 GAUSSIANS_Q (core/encode/gaussian_quantized.h). Arguments: T, format, threads of the encode
-// (GAUSSIANS_Q's parts run on a pool of that many; time is wall time, CPU time the caller's).
+// 2 GAUSSIANS_Q (core/encode/gaussian_quantized.h), 3 RIG (core/rig/rig_frame.h: the parameters
+// and the expression's change to the lift), 4 RIG of a stream without expression-dependent
+// appearance (the parameters alone). Arguments: T, format, threads of the encode (GAUSSIANS_Q's
+// parts run on a pool of that many; time is wall time, CPU time the caller's). RIG reports its
+// static part's size (counter static_bytes, sent once).
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -11,25 +14,15 @@
 #include <vector>
 
 #include "bench/bench_avatar_model.h"
+#include "bench/bench_frames.h"
 #include "core/avatar/avatar_model.h"
 #include "core/encode/gaussian_buffer.h"
 #include "core/encode/gaussian_quantized.h"
-#include "core/util/rng.h"
+#include "core/rig/rig_frame.h"
+#include "core/rig/rig_static.h"
 
 namespace gaia {
 namespace {
-
-FlameParams Frame(int i) {
-  SplitMix64 rng(2000 + i);
-  auto u = [&](double a) { return static_cast<float>(rng.Uniform(-a, a)); };
-  FlameParams f;
-  f.expr.resize(50);
-  for (float& e : f.expr) e = u(1.0);
-  f.jaw_pose = {static_cast<float>(rng.Uniform(0, 0.3)), 0, 0};
-  f.rotation = {u(0.3), u(0.5), u(0.1)};
-  f.neck_pose = {u(0.2), u(0.2), 0};
-  return f;
-}
 
 constexpr int kFrames = 8;
 
@@ -48,16 +41,23 @@ void BM_GaussianEncode(benchmark::State& state) {
   std::vector<GaussianCloud> frames;
   std::vector<LiftedAttributes> canonical;
   for (int i = 0; i < kFrames; ++i) {
-    frames.push_back(avatar->Animate(Frame(i)));
+    frames.push_back(avatar->Animate(TrackedBenchFrame(i)));
     canonical.push_back(avatar->canonical());
   }
   GaussianQuantizedEncoder quantized;
+  RigFrameEncoder rig;
+  const int expr_dim = model.head().n_expr;
+  std::vector<FlameParams> params;
+  for (int i = 0; i < kFrames; ++i) params.push_back(TrackedBenchFrame(i));
   std::string out;
   double bytes = 0;
   int64_t n = 0;
   for (auto _ : state) {
     const GaussianCloud& cloud = frames[n % kFrames];
-    if (format == 2) {
+    if (format >= 3) {
+      const LiftedAttributes& current = format == 3 ? canonical[n % kFrames] : identity->lifted;
+      rig.Encode(params[n % kFrames], expr_dim, current, identity->lifted, layout, n, out);
+    } else if (format == 2) {
       quantized.Encode(cloud, CanonicalOf(canonical[n % kFrames]), CanonicalOf(identity->lifted), layout, n, out,
                        state.range(2) > 1 ? &encode_pool : nullptr);
     } else {
@@ -70,9 +70,19 @@ void BM_GaussianEncode(benchmark::State& state) {
   state.counters["bytes_per_frame"] = bytes / static_cast<double>(n);
   state.counters["gaussians"] = model.rig().size();
   state.counters["dynamic"] = static_cast<double>(dynamic.size());
+  if (format >= 3) {
+    const std::string part = EncodeRigStatic({.head = &model.head(),
+                                              .beta = identity->generated->beta,
+                                              .rig = &model.rig(),
+                                              .lifted = &identity->lifted,
+                                              .dynamic_index = dynamic,
+                                              .expr_dim = expr_dim,
+                                              .camera = OrbitCamera(model.DefaultOrbit(0, 0), 512, 512)});
+    state.counters["static_bytes"] = static_cast<double>(part.size());
+  }
 }
 BENCHMARK(BM_GaussianEncode)
-    ->ArgsProduct({{256, 512}, {0, 1, 2}, {1}})
+    ->ArgsProduct({{256, 512}, {0, 1, 2, 3, 4}, {1}})
     ->Args({256, 2, 2})
     ->Args({512, 2, 2})
     ->UseRealTime()
