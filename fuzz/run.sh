@@ -4,7 +4,7 @@
 # at once as there are cores (GAIA_FUZZ_JOBS). Fails on any crash, leak, sanitizer report or error
 # without a message (the input is saved as build/fuzz/artifacts/TARGET-crash-*). Prints
 # executions and time per target.
-#   fuzz/run.sh [RUNS_PER_TARGET]   (default 200000: 14 targets, 2.8M executions)
+#   fuzz/run.sh [RUNS_PER_TARGET]   (default 200000: 15 targets, 3.0M executions)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-200000}
