@@ -112,7 +112,7 @@ class ServerEveryField : public ::testing::Test {
   }
 
   // Every StreamConfig and OutputConfig field set; the config camera is an orbit with every field.
-  v1::StreamConfig Config(v1::OutputFormat format) const {
+  v1::StreamConfig Config(v1::OutputFormat format, bool neutral = false) const {
     v1::StreamConfig c;
     c.set_identity_id(id_);
     c.mutable_camera()->mutable_orbit()->set_yaw(0.2);
@@ -123,15 +123,16 @@ class ServerEveryField : public ::testing::Test {
     c.mutable_output()->set_height(kHeight);
     c.mutable_output()->set_jpeg_quality(kJpegQuality);
     for (int ch = 0; ch < 3; ++ch) c.mutable_output()->add_background(kBackground[ch]);
+    c.mutable_output()->set_neutral_appearance(neutral);
     c.set_policy(v1::LOSSLESS);
     c.set_expr_dim(kExprDim);
     return c;
   }
 
-  AnimateResult Stream(v1::OutputFormat format) {
+  AnimateResult Stream(v1::OutputFormat format, bool neutral = false) {
     std::vector<v1::FlameFrame> protos;
     for (const TestFrame& f : frames_) protos.push_back(f.proto);
-    AnimateResult r = Animate(*stub_, Config(format), protos);
+    AnimateResult r = Animate(*stub_, Config(format, neutral), protos);
     EXPECT_TRUE(r.status.ok()) << r.status.error_message();
     EXPECT_EQ(r.frames.size(), frames_.size());
     const v1::StreamConfig& echo = r.accepted;
@@ -142,6 +143,7 @@ class ServerEveryField : public ::testing::Test {
     EXPECT_EQ(echo.output().jpeg_quality(), kJpegQuality);
     EXPECT_EQ(echo.output().background_size(), 3);
     for (int ch = 0; ch < echo.output().background_size(); ++ch) EXPECT_EQ(echo.output().background(ch), kBackground[ch]);
+    EXPECT_EQ(echo.output().neutral_appearance(), neutral);
     EXPECT_EQ(echo.policy(), v1::LOSSLESS);
     EXPECT_EQ(echo.expr_dim(), kExprDim);
     EXPECT_EQ(echo.camera().orbit().radius(), 1.4);
@@ -214,6 +216,22 @@ TEST_F(ServerEveryField, GaussiansF32MatchTheInProcessPipelineBitForBit) {
     EXPECT_EQ(Difference(clouds[i].scales, want.scales), "equal") << "scales";
     EXPECT_EQ(Difference(clouds[i].opacities, want.opacities), "equal") << "opacities";
     EXPECT_EQ(Difference(clouds[i].sh, want.sh), "equal") << "sh";
+  }
+}
+
+// OutputConfig.neutral_appearance: the in-process pipeline without its expression branch, bit for
+// bit; and the field matters (the expression's colour is gone).
+TEST_F(ServerEveryField, NeutralAppearanceMatchesThePipelineWithoutTheExpressionBranch) {
+  const std::vector<GaussianCloud> clouds = DecodedClouds(Stream(v1::GAUSSIANS_F32, /*neutral=*/true));
+  ASSERT_EQ(clouds.size(), frames_.size());
+  for (size_t i = 0; i < frames_.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    const GaussianCloud& want = expected_->NeutralGaussians(frames_[i].params);
+    EXPECT_EQ(Difference(clouds[i].positions, want.positions), "equal") << "positions";
+    EXPECT_EQ(Difference(clouds[i].rotations, want.rotations), "equal") << "rotations";
+    EXPECT_EQ(Difference(clouds[i].scales, want.scales), "equal") << "scales";
+    EXPECT_EQ(Difference(clouds[i].sh, want.sh), "equal") << "sh";
+    EXPECT_NE(Difference(clouds[i].sh, expected_->Gaussians(frames_[i].params).sh), "equal") << "the field matters";
   }
 }
 

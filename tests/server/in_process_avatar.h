@@ -96,12 +96,16 @@ class InProcessAvatar {
     std::unique_ptr<InProcessAvatar> a(new InProcessAvatar());
     a->gaussian_avatar_ = (*scene)->NewAvatar(*identity);
     a->image_avatar_ = (*scene)->NewAvatar(*identity);
+    a->neutral_avatar_ = (*scene)->NewAvatar(*identity);
+    a->neutral_avatar_->SetExpressionAppearance(false);
     a->scene_ = *std::move(scene);
     return a;
   }
 
   // The posed Gaussians a GAUSSIANS_* stream carries for `frame` (valid until the next call).
   const GaussianCloud& Gaussians(const FlameParams& frame) { return gaussian_avatar_->Animate(frame); }
+  // The same with OutputConfig.neutral_appearance (no expression branch).
+  const GaussianCloud& NeutralGaussians(const FlameParams& frame) { return neutral_avatar_->Animate(frame); }
 
   // The pixels of the PNG the server sends for `frame`.
   client::Rgb8Image Image(const FlameParams& frame, const Camera& camera, const Vec3f& background) {
@@ -116,7 +120,7 @@ class InProcessAvatar {
  private:
   InProcessAvatar() = default;
   std::unique_ptr<AvatarScene> scene_;
-  std::unique_ptr<Avatar> gaussian_avatar_, image_avatar_;
+  std::unique_ptr<Avatar> gaussian_avatar_, image_avatar_, neutral_avatar_;
 };
 
 }  // namespace gaia
