@@ -43,7 +43,10 @@ GaussianDType DTypeOf(v1::OutputFormat format) {
 }
 
 absl::Status ProduceFrame(Executor& executor, StreamSession& s, const FlameParams& params, v1::Frame& frame) {
-  const GaussianCloud& cloud = s.avatar->Animate(params);
+  // RIG's client skins the Gaussians itself.
+  const bool rig = s.output.format == v1::RIG;
+  if (rig) s.avatar->AnimateCanonical(params);
+  const GaussianCloud& cloud = rig ? s.avatar->cloud() : s.avatar->Animate(params);
   v1::StageTimings& timings = *frame.mutable_timings();
   SetAvatarTimings(s.avatar->timings(), timings);
   frame.set_format(s.output.format);
@@ -51,7 +54,7 @@ absl::Status ProduceFrame(Executor& executor, StreamSession& s, const FlameParam
   if (s.output.gaussians()) {
     const auto start = Clock::now();
     const std::vector<int>& dynamic = s.avatar->rig().expression_gaussians;
-    if (s.output.format == v1::RIG) {
+    if (rig) {
       s.rig.Encode(params, s.expr_dim, s.avatar->canonical(), s.avatar->identity().lifted, RigLayout(s),
                    frame.sequence(), payload);
     } else if (s.output.format == v1::GAUSSIANS_Q) {

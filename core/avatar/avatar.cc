@@ -65,7 +65,18 @@ ExpressionInput Avatar::ExpressionInputOfFrame() const {
 }
 
 const GaussianCloud& Avatar::Animate(const FlameParams& frame) {
+  AnimateCanonical(frame);
+  if (composition_ == Composition::kAgora) {
+    Timed(timings_.skin_ms, [&] { SkinAgora(*rig_, templ_.lifted, posed_, options_, pool_, cloud_); });
+  } else {
+    Timed(timings_.skin_ms, [&] { Skin(*rig_, templ_, posed_, params_, options_, pool_, cloud_); });
+  }
+  return cloud_;
+}
+
+const LiftedAttributes& Avatar::AnimateCanonical(const FlameParams& frame) {
   const AttributeMaps& mean = identity_->generated->maps;
+  timings_.skin_ms = 0;
   SetFrame(frame);
   Timed(timings_.lbs_ms, [&] { lbs_.Pose(params_, posed_); });
   timings_.expression_ms = 0;
@@ -75,15 +86,13 @@ const GaussianCloud& Avatar::Animate(const FlameParams& frame) {
   if (composition_ == Composition::kAgora) {
     Timed(timings_.compose_ms, [&] { ComposeAgora(mean, delta_, *rig_, activation_, pool_, templ_.lifted); });
     timings_.lift_ms = 0;
-    Timed(timings_.skin_ms, [&] { SkinAgora(*rig_, templ_.lifted, posed_, options_, pool_, cloud_); });
-    return cloud_;
+    return templ_.lifted;
   }
   Timed(timings_.compose_ms, [&] { ComposeMaps(mean, delta_, *rig_, pool_, composed_); });
   Timed(timings_.lift_ms, [&] {
     Lift(*rig_, *identity_, composed_, activation_, posed_.v_posed, options_, pool_, templ_, cloud_);
   });
-  Timed(timings_.skin_ms, [&] { Skin(*rig_, templ_, posed_, params_, options_, pool_, cloud_); });
-  return cloud_;
+  return templ_.lifted;
 }
 
 }  // namespace gaia

@@ -54,6 +54,9 @@ class Avatar {
   // `frame` must pass ValidateFlameParams for the rig's head; its `shape` is ignored (β is the
   // identity's). Returns the posed Gaussians, valid until the next call.
   const GaussianCloud& Animate(const FlameParams& frame);
+  // Animate without the skinning: LBS, the expression branch, compose and lift, so canonical()
+  // and posed() hold the frame (what a RIG client needs; cloud() is left unskinned, skin_ms 0).
+  const LiftedAttributes& AnimateCanonical(const FlameParams& frame);
 
   // Off: the expression branch is not run and δA stays 0, so every Gaussian keeps the identity's
   // appearance Ā and moves only with the head (LBS: ψ, jaw, eyelids, pose). On by default.
