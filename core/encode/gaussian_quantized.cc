@@ -151,7 +151,7 @@ struct GaussianQuantizedEncoder::Context {
   std::vector<uint16_t> escapes[kEscapedFields];
   std::vector<uint8_t> largest;
   std::vector<float> deltas;                   // [kChannels, D]
-  std::vector<uint8_t> codes[2];               // one channel, for each half of the channels
+  std::vector<uint8_t> codes[2];               // one channel's codes, for each of the two PutDynamic parts
   std::vector<uint8_t> scratch[kZstdFrames];   // zstd's output buffers
   std::string packed[kZstdFrames];             // the zstd frames
 
@@ -186,11 +186,11 @@ struct GaussianQuantizedEncoder::Context {
 
   // Channels [first, last) as 8-bit codes of their changes (levels[k]), predicted over the
   // dynamic Gaussians; channel k's plane at planes + k·D where it is coded.
+  // `q`: this part's scratch codes (the parts run concurrently).
   void PutDynamic(const CanonicalAttributes& current, const CanonicalAttributes& identity, int first, int last,
-                  DeltaLevels* levels, uint8_t* planes) {
+                  DeltaLevels* levels, uint8_t* planes, std::vector<uint8_t>& q) {
     const size_t d = dynamic_index.size();
     DynamicDeltas(current, identity, first, last);
-    std::vector<uint8_t>& q = codes[first == 0 ? 0 : 1];
     for (int k = first; k < last; ++k) {
       levels[k] = PutDeltaChannel(std::span<const float>(deltas.data() + k * d, d), dynamic_above, q, planes + k * d);
     }
@@ -279,8 +279,8 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const Canonica
   auto part = [&](int item, int) {
     if (item == 0) c.PutRotations(frame, body_.data() + 3 * n);
     if (item == 1) c.PutPositions(frame, box_min, box_max, body_.data());
-    if (item == 2) c.PutDynamic(current, identity, 0, kBand1, levels, dynamic_planes);
-    if (item == 3) c.PutDynamic(current, identity, kBand1, kChannels, levels, dynamic_planes);
+    if (item == 2) c.PutDynamic(current, identity, 0, kBand1, levels, dynamic_planes, c.codes[0]);
+    if (item == 3) c.PutDynamic(current, identity, kBand1, kChannels, levels, dynamic_planes, c.codes[1]);
   };
   if (pool != nullptr) {
     pool->ParallelFor(4, part);
