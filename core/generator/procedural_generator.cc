@@ -143,7 +143,6 @@ IdentityTraits WithPhotoAppearance(IdentityTraits t, const std::optional<Identit
   return t;
 }
 
-
 }  // namespace
 
 ProceduralGenerator::ProceduralGenerator(std::shared_ptr<const AvatarRig> rig) : rig_(std::move(rig)) {
