@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "absl/strings/str_format.h"
+#include "core/render/gaussian_cloud.h"
 #include "core/util/timing.h"
 
 namespace gaia::client {
@@ -10,6 +11,8 @@ namespace gaia::client {
 LocalRender::LocalRender() : renderer_(0) {}
 
 absl::StatusOr<std::string> LocalRender::Draw(const RigAnimator& animator) {
+  // A frame's values come from the server: what the renderer is given must be a valid cloud.
+  if (absl::Status s = ValidateGaussianCloud(animator.cloud()); !s.ok()) return s;
   const RigStatic& part = animator.part();
   const RigAnimatorTimings& t = animator.timings();
   animate_ms_ += t.decode_ms + t.lbs_ms + t.skin_ms;

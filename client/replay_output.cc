@@ -50,7 +50,9 @@ absl::StatusOr<std::string> ReplayOutput::RenderLocally(uint64_t sequence) {
   if (gaussians_.rig() == nullptr) {
     return absl::InvalidArgumentError(absl::StrFormat("frame %d: --render-local needs a RIG stream", sequence));
   }
-  return local_->Draw(*gaussians_.rig());
+  absl::StatusOr<std::string> png = local_->Draw(*gaussians_.rig());
+  if (!png.ok()) return absl::InvalidArgumentError(absl::StrFormat("frame %d: %s", sequence, png.status().message()));
+  return png;
 }
 
 std::string ReplayOutput::LocalStatsLine() const { return local_ ? local_->StatsLine() : std::string();

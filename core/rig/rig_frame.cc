@@ -16,13 +16,13 @@ namespace gaia {
 namespace {
 
 constexpr char kRigFrameMagic[8] = {'G', 'A', 'I', 'A', 'R', 'D', '0', '1'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kFrameVersion = 1;
 // eyelids 2, rotation 3, neck 3, jaw 3, eyes 6, translation 3 after the E ψ.
 constexpr int kPoseFloats = 20;
 // The channels' first components: offsets, ln scales, rotations, opacity, SH.
 constexpr int kOffset = 0, kLogScale = 3, kRotation = 6, kOpacity = 10, kSh = 11;
 
-absl::Status Invalid(const std::string& what) { return absl::InvalidArgumentError("RIG frame: " + what); }
+absl::Status InvalidFrame(const std::string& what) { return absl::InvalidArgumentError("RIG frame: " + what); }
 
 // The pose arrays of a frame, in wire order.
 template <typename Params, typename Float = std::remove_reference_t<decltype(*std::declval<Params&>().eyelids.data())>>
@@ -106,7 +106,7 @@ void RigFrameEncoder::Encode(const FlameParams& frame, int expr_dim, const Lifte
   body_.resize(coded * d);
 
   out.assign(kRigFrameMagic, 8);
-  Put(out, kVersion);
+  Put(out, kFrameVersion);
   Put(out, static_cast<uint32_t>(identity.size()));
   Put(out, static_cast<uint32_t>(d));
   Put(out, static_cast<uint32_t>(expr_dim));
@@ -126,13 +126,13 @@ absl::StatusOr<uint64_t> ApplyRigFrame(std::string_view bytes, const RigStatic& 
   ByteReader r(bytes);
   uint32_t version, n, d, e, body_size;
   uint64_t sequence;
-  if (!r.Magic(kRigFrameMagic)) return Invalid("magic is not GAIARD01");
-  if (!r.Get(version)) return Invalid("truncated header");
-  if (version != kVersion) return Invalid(absl::StrFormat("version %d, expected %d", version, kVersion));
-  if (!r.Get(n) || !r.Get(d) || !r.Get(e) || !r.Get(sequence)) return Invalid("truncated header");
+  if (!r.Magic(kRigFrameMagic)) return InvalidFrame("magic is not GAIARD01");
+  if (!r.Get(version)) return InvalidFrame("truncated header");
+  if (version != kFrameVersion) return InvalidFrame(absl::StrFormat("version %d, expected %d", version, kFrameVersion));
+  if (!r.Get(n) || !r.Get(d) || !r.Get(e) || !r.Get(sequence)) return InvalidFrame("truncated header");
   if (n != static_cast<uint32_t>(part.size()) || d != part.dynamic_index.size() ||
       e != static_cast<uint32_t>(part.expr_dim())) {
-    return Invalid(absl::StrFormat("N = %d, D = %d, E = %d do not match the static part (%d, %d, %d)", n, d, e,
+    return InvalidFrame(absl::StrFormat("N = %d, D = %d, E = %d do not match the static part (%d, %d, %d)", n, d, e,
                                    part.size(), part.dynamic_index.size(), part.expr_dim()));
   }
   params.shape.clear();
@@ -141,28 +141,28 @@ absl::StatusOr<uint64_t> ApplyRigFrame(std::string_view bytes, const RigStatic& 
   for (std::span<float> a : PoseArrays(params)) finite = finite && r.GetFloats(a.data(), a.size());
   DeltaLevels levels[kRigChannels];
   float step[kRigChannels];
-  if (!finite || !r.GetFloats(step, kRigChannels)) return Invalid("truncated header");
+  if (!finite || !r.GetFloats(step, kRigChannels)) return InvalidFrame("truncated header");
   for (int k = 0; k < kRigChannels; ++k) {
-    if (!r.Get(levels[k].zero)) return Invalid("truncated header");
-    if (!std::isfinite(step[k]) || step[k] < 0) return Invalid(absl::StrFormat("channel %d: step is not ≥ 0", k));
+    if (!r.Get(levels[k].zero)) return InvalidFrame("truncated header");
+    if (!std::isfinite(step[k]) || step[k] < 0) return InvalidFrame(absl::StrFormat("channel %d: step is not ≥ 0", k));
     levels[k].step = step[k];
   }
-  if (!r.Get(body_size)) return Invalid("truncated header");
+  if (!r.Get(body_size)) return InvalidFrame("truncated header");
   for (float x : params.expr) finite = finite && std::isfinite(x);
   for (std::span<float> a : PoseArrays(params)) {
     for (float x : a) finite = finite && std::isfinite(x);
   }
-  if (!finite) return Invalid("non-finite parameter");
+  if (!finite) return InvalidFrame("non-finite parameter");
   const size_t coded = static_cast<size_t>(std::count_if(step, step + kRigChannels, [](float s) { return s > 0; }));
   if (body_size != coded * d) {
-    return Invalid(absl::StrFormat("body_size %d, expected %d (%d coded channels × D = %d)", body_size, coded * d,
+    return InvalidFrame(absl::StrFormat("body_size %d, expected %d (%d coded channels × D = %d)", body_size, coded * d,
                                    coded, d));
   }
   std::vector<uint8_t> body;
   if (body_size > 0) {
-    if (absl::Status s = DecompressFrames(r.Rest(), body_size, body); !s.ok()) return Invalid(std::string(s.message()));
+    if (absl::Status s = DecompressFrames(r.Rest(), body_size, body); !s.ok()) return InvalidFrame(std::string(s.message()));
   } else if (!r.AtEnd()) {
-    return Invalid("bytes after a frame without a body");
+    return InvalidFrame("bytes after a frame without a body");
   }
   std::vector<float> deltas(kRigChannels * static_cast<size_t>(d));
   std::vector<uint8_t> codes;

@@ -17,7 +17,7 @@ namespace gaia {
 namespace {
 
 constexpr char kRigStaticMagic[8] = {'G', 'A', 'I', 'A', 'R', 'S', '0', '1'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kStaticVersion = 1;
 constexpr uint32_t kEyelidsFlag = 1u << 0;
 constexpr uint32_t kAgoraFlag = 1u << 1;
 constexpr size_t kHeaderBytes = 220;
@@ -41,7 +41,7 @@ double BodyBytes(double n, double d, double v, double e, bool eyelids) {
   return 4 * (floats + ints);
 }
 
-absl::Status Invalid(const std::string& what) { return absl::InvalidArgumentError("RIG static: " + what); }
+absl::Status InvalidStatic(const std::string& what) { return absl::InvalidArgumentError("RIG static: " + what); }
 
 bool AllFinite(const float* v, size_t n) {
   for (size_t i = 0; i < n; ++i) {
@@ -90,10 +90,10 @@ absl::Status GetCamera(ByteReader& r, RigStatic& part) {
     for (int j = 0; j < 4; ++j) r.Get(c.camera_from_world(i, j));
   }
   float background[3] = {};
-  if (!r.GetFloats(background, 3)) return Invalid("truncated header");
-  if (!AllFinite(background, 3)) return Invalid("non-finite background");
+  if (!r.GetFloats(background, 3)) return InvalidStatic("truncated header");
+  if (!AllFinite(background, 3)) return InvalidStatic("non-finite background");
   part.background = Vec3f(background[0], background[1], background[2]);
-  if (absl::Status s = ValidateCamera(c); !s.ok()) return Invalid(absl::StrFormat("camera: %s", s.message()));
+  if (absl::Status s = ValidateCamera(c); !s.ok()) return InvalidStatic(std::string(s.message()));  // "camera: …"
   return absl::OkStatus();
 }
 
@@ -112,13 +112,13 @@ absl::Status GetHead(ByteReader& r, uint32_t v, uint32_t e, bool eyelids, HeadMo
                                    {head.posedirs.data(), head.posedirs.size(), "posedirs"},
                                    {head.j_regressor.data(), head.j_regressor.size(), "j_regressor"},
                                    {head.weights.data(), head.weights.size(), "weights"}}) {
-    if (!GetFinite(r, data, static_cast<size_t>(count))) return Invalid(absl::StrFormat("non-finite %s", name));
+    if (!GetFinite(r, data, static_cast<size_t>(count))) return InvalidStatic(absl::StrFormat("non-finite %s", name));
   }
   for (int j = 0; j < kNumJoints; ++j) {
     int32_t parent = 0;
     r.Get(parent);
     if (j == 0 ? parent != -1 : (parent < 0 || parent >= j)) {
-      return Invalid(absl::StrFormat("parents[%d] = %d: joint 0 has parent -1, joint j one below j", j, parent));
+      return InvalidStatic(absl::StrFormat("parents[%d] = %d: joint 0 has parent -1, joint j one below j", j, parent));
     }
     head.parents[j] = parent;
   }
@@ -126,7 +126,7 @@ absl::Status GetHead(ByteReader& r, uint32_t v, uint32_t e, bool eyelids, HeadMo
     head.l_eyelid.resize(v, 3);
     head.r_eyelid.resize(v, 3);
     if (!GetFinite(r, head.l_eyelid.data(), 3 * v) || !GetFinite(r, head.r_eyelid.data(), 3 * v)) {
-      return Invalid("non-finite eyelid blendshape");
+      return InvalidStatic("non-finite eyelid blendshape");
     }
   }
   return absl::OkStatus();
@@ -140,13 +140,13 @@ absl::StatusOr<std::shared_ptr<const UvBindings>> GetBindings(ByteReader& r, uin
   b->bary.resize(n);
   GetInts(r, b->texel.data(), n);
   GetInts(r, b->vertices.data()->data(), 3 * static_cast<size_t>(n));
-  if (!GetFinite(r, b->bary.data()->data(), 3 * static_cast<size_t>(n))) return Invalid("non-finite bary");
+  if (!GetFinite(r, b->bary.data()->data(), 3 * static_cast<size_t>(n))) return InvalidStatic("non-finite bary");
   if (!Increasing(b->texel, static_cast<int64_t>(t) * t)) {
-    return Invalid(absl::StrFormat("texel is not increasing below T² (T = %d)", t));
+    return InvalidStatic(absl::StrFormat("texel is not increasing below T² (T = %d)", t));
   }
   for (uint32_t g = 0; g < n; ++g) {
     if (b->vertices[g].maxCoeff() >= static_cast<int>(v)) {
-      return Invalid(absl::StrFormat("vertices[%d] names a vertex ≥ V = %d", g, v));
+      return InvalidStatic(absl::StrFormat("vertices[%d] names a vertex ≥ V = %d", g, v));
     }
   }
   return b;
@@ -156,12 +156,12 @@ absl::Status GetLift(ByteReader& r, uint32_t n, LiftedAttributes& lifted) {
   lifted.Resize(static_cast<int>(n));
   for (auto [v, name] : {std::pair{&lifted.offsets, "offsets"}, {&lifted.scales, "scales"},
                          {&lifted.rotations, "rotations"}, {&lifted.opacities, "opacities"}, {&lifted.sh, "sh"}}) {
-    if (!GetFinite(r, v->data(), v->size())) return Invalid(absl::StrFormat("non-finite %s", name));
+    if (!GetFinite(r, v->data(), v->size())) return InvalidStatic(absl::StrFormat("non-finite %s", name));
   }
   for (uint32_t g = 0; g < n; ++g) {
     const float* q = lifted.rotations.data() + 4 * g;
     if (std::abs(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1.0f) > 1e-3f) {
-      return Invalid(absl::StrFormat("rotations[%d] is not a unit quaternion", g));
+      return InvalidStatic(absl::StrFormat("rotations[%d] is not a unit quaternion", g));
     }
   }
   return absl::OkStatus();
@@ -175,7 +175,7 @@ std::string EncodeRigStatic(const RigSource& s) {
   const LiftedAttributes& lifted = *s.lifted;
   const size_t v = static_cast<size_t>(head.num_vertices()), e = static_cast<size_t>(s.expr_dim);
   std::string out(kRigStaticMagic, 8);
-  Put(out, kVersion);
+  Put(out, kStaticVersion);
   for (size_t x : {static_cast<size_t>(b.size()), s.dynamic_index.size(), static_cast<size_t>(b.resolution), v, e}) {
     Put(out, static_cast<uint32_t>(x));
   }
@@ -214,34 +214,34 @@ std::string EncodeRigStatic(const RigSource& s) {
 absl::StatusOr<std::shared_ptr<const RigStatic>> DecodeRigStatic(std::string_view bytes) {
   ByteReader r(bytes);
   uint32_t version, n, d, t, v, e, flags, degree;
-  if (!r.Magic(kRigStaticMagic)) return Invalid("magic is not GAIARS01");
-  if (!r.Get(version)) return Invalid("truncated header");
-  if (version != kVersion) return Invalid(absl::StrFormat("version %d, expected %d", version, kVersion));
+  if (!r.Magic(kRigStaticMagic)) return InvalidStatic("magic is not GAIARS01");
+  if (!r.Get(version)) return InvalidStatic("truncated header");
+  if (version != kStaticVersion) return InvalidStatic(absl::StrFormat("version %d, expected %d", version, kStaticVersion));
   if (!r.Get(n) || !r.Get(d) || !r.Get(t) || !r.Get(v) || !r.Get(e) || !r.Get(flags) || !r.Get(degree) ||
       bytes.size() < kHeaderBytes) {
-    return Invalid("truncated header");
+    return InvalidStatic("truncated header");
   }
-  if (degree != 1) return Invalid(absl::StrFormat("sh_degree %d, expected 1", degree));
+  if (degree != 1) return InvalidStatic(absl::StrFormat("sh_degree %d, expected 1", degree));
   if (n < 1 || n > kMaxGaussians || d > n) {
-    return Invalid(absl::StrFormat("N = %d, D = %d: expected 1 ≤ N ≤ %d, D ≤ N", n, d, kMaxGaussians));
+    return InvalidStatic(absl::StrFormat("N = %d, D = %d: expected 1 ≤ N ≤ %d, D ≤ N", n, d, kMaxGaussians));
   }
-  if (v < 3 || v > kMaxVertices) return Invalid(absl::StrFormat("V = %d, expected 3 to %d", v, kMaxVertices));
-  if (e > kMaxExpr) return Invalid(absl::StrFormat("E = %d, expected at most %d", e, kMaxExpr));
-  if (t < 1 || t > kMaxResolution) return Invalid(absl::StrFormat("T = %d, expected 1 to %d", t, kMaxResolution));
-  if (flags & ~(kEyelidsFlag | kAgoraFlag)) return Invalid(absl::StrFormat("unknown flags 0x%x", flags));
+  if (v < 3 || v > kMaxVertices) return InvalidStatic(absl::StrFormat("V = %d, expected 3 to %d", v, kMaxVertices));
+  if (e > kMaxExpr) return InvalidStatic(absl::StrFormat("E = %d, expected at most %d", e, kMaxExpr));
+  if (t < 1 || t > kMaxResolution) return InvalidStatic(absl::StrFormat("T = %d, expected 1 to %d", t, kMaxResolution));
+  if (flags & ~(kEyelidsFlag | kAgoraFlag)) return InvalidStatic(absl::StrFormat("unknown flags 0x%x", flags));
   const bool eyelids = (flags & kEyelidsFlag) != 0;
   auto part = std::make_shared<RigStatic>();
   part->composition = (flags & kAgoraFlag) ? Composition::kAgora : Composition::kGaiaEq6;
   if (absl::Status s = GetCamera(r, *part); !s.ok()) return s;
   const double need_bytes = BodyBytes(n, d, v, e, eyelids);
   if (need_bytes > kMaxBodyBytes) {
-    return Invalid(absl::StrFormat("N = %d, D = %d, V = %d, E = %d need %.0f bytes, more than %.0f", n, d, v, e,
+    return InvalidStatic(absl::StrFormat("N = %d, D = %d, V = %d, E = %d need %.0f bytes, more than %.0f", n, d, v, e,
                                    need_bytes, kMaxBodyBytes));
   }
   const size_t need = static_cast<size_t>(need_bytes);
   std::vector<uint8_t> body;
   if (absl::Status s = DecompressFrames(r.Rest(), need, body); !s.ok()) {
-    return Invalid(absl::StrFormat("body of %d bytes (N = %d, D = %d, V = %d, E = %d): %s", need, n, d, v, e,
+    return InvalidStatic(absl::StrFormat("body of %d bytes (N = %d, D = %d, V = %d, E = %d): %s", need, n, d, v, e,
                                    s.message()));
   }
   r = ByteReader(std::string_view(reinterpret_cast<const char*>(body.data()), body.size()));
@@ -253,7 +253,7 @@ absl::StatusOr<std::shared_ptr<const RigStatic>> DecodeRigStatic(std::string_vie
   part->dynamic_index.resize(d);
   GetInts(r, part->dynamic_index.data(), d);
   if (!Increasing(part->dynamic_index, n)) {
-    return Invalid(absl::StrFormat("dynamic_index is not increasing below N = %d", n));
+    return InvalidStatic(absl::StrFormat("dynamic_index is not increasing below N = %d", n));
   }
   std::vector<int> dynamic_texels(d);
   for (uint32_t i = 0; i < d; ++i) dynamic_texels[i] = (*bindings)->texel[part->dynamic_index[i]];

@@ -6,10 +6,15 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstring>
 #include <iterator>
 
 #include "client/rgb8_image.h"
 #include "core/encode/gaussian_buffer.h"
+#include "core/encode/zstd_frames.h"
+#include "core/rig/rig_frame.h"
+#include "core/rig/rig_static.h"
+#include "tests/avatar/avatar_test_support.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/test_util.h"
@@ -83,6 +88,53 @@ TEST(ClientReplayOutput, WritesImageFramesBySequenceAndThePictures) {
 
   ReplayOutput fresh({gaia::v1::PNG, "", sheet, "", 4});
   EXPECT_THAT(std::string(fresh.OnFrame(0, "not a png").message()), HasSubstr("frame 0"));
+}
+
+// --render-local: a RIG frame becomes DIR/000000.png drawn here; a frame whose values make no
+// valid Gaussians (a ln-scale step of 1e30) is refused naming the frame, and nothing is drawn.
+TEST(ClientReplayOutput, RendersRigFramesLocallyAndRefusesInvalidGaussians) {
+  const TestPipeline p = MakePipeline(ProceduralHeadShared(), 16, 3);
+  const AvatarRig& rig = *p.rig;
+  const int e = 4;
+  const std::string part = EncodeRigStatic({.head = rig.head.get(),
+                                            .beta = p.identity->generated->beta,
+                                            .rig = &rig,
+                                            .lifted = &p.identity->lifted,
+                                            .dynamic_index = rig.expression_gaussians,
+                                            .expr_dim = e,
+                                            .camera = OrbitCamera({}, 40, 32)});
+  std::string frame;
+  RigFrameEncoder().Encode(FlameParams{}, e, p.identity->lifted, p.identity->lifted,
+                           {rig.bindings->resolution, rig.bindings->texel, rig.expression_gaussians}, 0, frame);
+  const std::filesystem::path dir = ScratchDir();
+  ReplayOutput output({gaia::v1::RIG, dir.string(), "", "", 2, /*render_local=*/true});
+  ASSERT_TRUE(output.OnGaussianStatic(part).ok());
+  ASSERT_TRUE(output.OnFrame(0, frame).ok());
+  absl::StatusOr<Rgb8Image> image = DecodeImage(ReadBytes(dir / "000000.png"), "frame.png");
+  ASSERT_TRUE(image.ok()) << image.status();
+  EXPECT_EQ(image->width, 40);
+  EXPECT_EQ(image->height, 32);
+  EXPECT_THAT(output.LocalStatsLine(), HasSubstr("local: 1 frames"));
+
+  // Channel 3 (ln s_x) coded with a step of 1e30 and zero code 1; the plane's residuals (all 4,
+  // zigzag for +2) give codes above 1, so ln s_x gets changes of 1e30 and more: s_x = ∞.
+  std::string bad = frame;
+  const size_t steps = 32 + 4 * (e + 20);
+  const float huge = 1e30f;
+  std::memcpy(bad.data() + steps + 4 * 3, &huge, 4);
+  bad[steps + 92 + 3] = 1;
+  const uint32_t d = static_cast<uint32_t>(rig.expression_gaussians.size());
+  std::memcpy(bad.data() + steps + 115, &d, 4);
+  const std::string body(d, '\x04');
+  bad.resize(steps + 119);
+  std::string packed;
+  AppendCompressedAtLevel(reinterpret_cast<const uint8_t*>(body.data()), body.size(), 1, packed);
+  bad += packed;
+  bad[24] = 1;  // sequence 1
+  const absl::Status refused = output.OnFrame(1, bad);
+  EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << refused;
+  EXPECT_THAT(refused.message(), HasSubstr("frame 1: gaussian cloud: scales"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "000001.png"));
 }
 
 TEST(ClientReplayOutput, PicturesNeedAFrame) {
