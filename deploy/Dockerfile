@@ -25,6 +25,8 @@ COPY --from=build /out/ /usr/local/bin/
 # The face-api nets install-deps.sh fetched (npm, pinned by eval/package-lock.json): the default of
 # gaia-server's --face-models, so identities can be made from photos (docs/photo.md).
 COPY --from=build /usr/local/share/gaia/face-models/ /usr/local/share/gaia/face-models/
+# The viewer page's npm JavaScript (fzstd, web/modules/package-lock.json): --web-modules' default.
+COPY --from=build /usr/local/share/gaia/web-modules/ /usr/local/share/gaia/web-modules/
 USER 10001
 VOLUME ["/var/lib/gaia"]
 # 50051 gRPC, 9464 /metrics, 8080 the browser viewer (off unless run with `--http-port 8080`;

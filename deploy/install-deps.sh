@@ -53,3 +53,7 @@ fi
 # The trained face-api weights (npm, pinned by eval/package-lock.json) at the fixed place that is
 # the default of gaia-server's --face-models.
 $SUDO bash "$(dirname "$0")/fetch-face-models.sh"
+
+# The viewer page's npm JavaScript (fzstd, pinned by web/modules/package-lock.json) at the fixed
+# place that is the default of gaia-server's --web-modules.
+$SUDO bash "$(dirname "$0")/fetch-web-modules.sh"

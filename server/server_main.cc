@@ -51,6 +51,8 @@ ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS (with --t
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
 ABSL_FLAG(std::string, auth_tokens, "", "file of accepted bearer tokens, one per line (needs TLS or a loopback --host)");
 ABSL_FLAG(int, http_port, -1, "browser viewer port on --host (0 = any free port, -1 = off; docs/viewer.md)");
+ABSL_FLAG(std::string, web_modules, gaia::kDefaultWebModulesDir,
+          "the viewer page's npm JavaScript, fzstd.js (deploy/fetch-web-modules.sh; docs/viewer.md)");
 ABSL_FLAG(int, uv_resolution, 256, "UV map resolution T (Gaussians per identity ≈ 0.93·T²)");
 
 namespace gaia {
@@ -75,6 +77,8 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   o.uv_resolution = absl::GetFlag(FLAGS_uv_resolution);
   o.metrics_port = absl::GetFlag(FLAGS_metrics_port);
   o.http_port = absl::GetFlag(FLAGS_http_port);
+  o.web_modules = absl::GetFlag(FLAGS_web_modules);
+  o.web_modules_set = o.web_modules != gaia::kDefaultWebModulesDir;
   o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
   o.tls_key = absl::GetFlag(FLAGS_tls_key);
   o.auth_tokens = absl::GetFlag(FLAGS_auth_tokens);
@@ -186,7 +190,14 @@ int Serve(const ServerOptions& options) {
   if (options.http_port >= 0) {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(options.max_message_bytes);
-    auto started = ViewerServer::Start(**runtime, server->InProcessChannel(args), options.host, options.http_port);
+    absl::StatusOr<WebModules> modules = LoadWebModules(options.web_modules);
+    if (!modules.ok()) {
+      std::fprintf(stderr, "gaia-server: %s%s\n", std::string(modules.status().message()).c_str(),
+                   options.web_modules_set ? "" : "; the viewer's client-side rendering is off");
+      if (options.web_modules_set) return 2;
+    }
+    auto started = ViewerServer::Start(**runtime, server->InProcessChannel(args), options.host, options.http_port,
+                                       modules.ok() ? *std::move(modules) : WebModules{});
     if (!started.ok()) {
       std::fprintf(stderr, "gaia-server: %s\n", std::string(started.status().message()).c_str());
       return 2;

@@ -8,6 +8,9 @@
 
 namespace gaia {
 
+// Where deploy/fetch-web-modules.sh puts the viewer page's npm JavaScript (server/http/web_modules.h).
+inline constexpr char kDefaultWebModulesDir[] = "/usr/local/share/gaia/web-modules";
+
 struct ServerOptions {
   std::string host = "0.0.0.0";
   int port = 50051;                  // 0 = an ephemeral port (printed)
@@ -26,6 +29,8 @@ struct ServerOptions {
   int uv_resolution = 256;
   int metrics_port = -1;
   int http_port = -1;                // browser viewer (docs/viewer.md); 0 = any free port, −1 = off
+  std::string web_modules = kDefaultWebModulesDir;  // the viewer page's npm JavaScript (fzstd)
+  bool web_modules_set = false;      // --web-modules given: a wrong folder stops the server
   std::string tls_cert, tls_key;     // TLS when both are set
   std::string auth_tokens;           // file of bearer tokens; empty = no authentication             // Prometheus /metrics; 0 = any free port, −1 = off
   int max_message_bytes = 4 << 20;   // no response message is larger

@@ -1,6 +1,9 @@
 // GAIA viewer page (docs/viewer.md): one WebSocket to gaia-server; sends ViewerRequest JSON
 // (viewer.proto), draws the JPEG/PNG frames that come back and measures interaction latency:
 // from a control's input event to the first displayed frame whose parameters include it.
+// With the format GAUSSIANS_Q the server sends quantized Gaussians instead and the page renders
+// them itself (client-side): gaussians_q.js decodes (zstd by npm's fzstd, /modules/fzstd.js),
+// splat_view.js sorts and splats them in WebGL2; orbiting then redraws here, without the server.
 'use strict';
 
 const $ = (id) => document.getElementById(id);
@@ -17,12 +20,18 @@ const viewer = {               // read by the browser test (tests/server/http/br
   model: null, identityId: '', streaming: false, framesDisplayed: 0, lastSequence: -1, lastSent: 0,
   latencies: [], serverMs: [], errors: [], fps: 0, lastFormat: '',
   streamIdentityId: '', displayedIdentityId: '',  // the identity of the accepted stream / of the frame shown
+  bytesPerSecond: 0,                               // binary bytes received over the last second
+  client: { frames: 0, draws: 0, staticBytes: 0, decodeMs: 0, uploadMs: 0, sortMs: 0, drawMs: 0 },  // client-side rendering
 };
 window.gaiaViewer = viewer;
 
 let socket = null, sequence = 0, pendingInfo = null, pendingInput = null, demo = null, demoStart = 0;
-const frameTimes = [];
+let pendingStatic = null;   // a gaussian_static event whose binary message comes next
+const frameTimes = [], received = [];  // display times; [time, bytes] of binary messages
 const canvas = $('view'), context2d = canvas.getContext('2d');
+const glCanvas = $('view-gl');
+// Client-side rendering: the stream's decoded static part, the newest decoded frame, the renderer.
+const client = { staticPart: null, gaussians: null, view: null, background: [1, 1, 1], loading: null, redraw: false };
 
 // ---- controls -------------------------------------------------------------------------------
 
@@ -68,23 +77,34 @@ function buildControls(model) {
   }
 }
 
-function orbit() {
+function orbit(target) {
   let drag = null;
-  canvas.addEventListener('pointerdown', (e) => { drag = { x: e.clientX, y: e.clientY }; canvas.setPointerCapture(e.pointerId); });
-  canvas.addEventListener('pointerup', () => { drag = null; });
-  canvas.addEventListener('pointermove', (e) => {
+  target.addEventListener('pointerdown', (e) => { drag = { x: e.clientX, y: e.clientY }; target.setPointerCapture(e.pointerId); });
+  target.addEventListener('pointerup', () => { drag = null; });
+  target.addEventListener('pointermove', (e) => {
     if (!drag) return;
     state.camera.yaw = Math.max(-3, Math.min(3, state.camera.yaw - (e.clientX - drag.x) * 0.01));
     state.camera.pitch = Math.max(-1.2, Math.min(1.2, state.camera.pitch + (e.clientY - drag.y) * 0.01));
     drag = { x: e.clientX, y: e.clientY };
-    changed();
+    cameraChanged();
   });
-  canvas.addEventListener('wheel', (e) => {
+  target.addEventListener('wheel', (e) => {
     e.preventDefault();
     state.camera.radius = Math.max(0.4, Math.min(4, state.camera.radius * Math.exp(e.deltaY * 0.001)));
-    changed();
+    cameraChanged();
   }, { passive: false });
-  canvas.addEventListener('dblclick', () => { state.camera = { yaw: 0, pitch: 0, radius: 1 }; changed(); });
+  target.addEventListener('dblclick', () => { state.camera = { yaw: 0, pitch: 0, radius: 1 }; cameraChanged(); });
+}
+
+// The view moved: the server renders it (images), or this page redraws its Gaussians (client-side).
+function cameraChanged() {
+  if (!clientSide()) return changed();
+  if (client.redraw) return;
+  client.redraw = true;
+  requestAnimationFrame(() => {
+    client.redraw = false;
+    if (client.gaussians) drawClient();
+  });
 }
 
 // ---- messages -------------------------------------------------------------------------------
@@ -123,9 +143,16 @@ function changed() {
   sendFrame();
 }
 
-function startStream() {
+const clientSide = () => $('format').value === 'GAUSSIANS_Q';
+
+async function startStream() {
   viewer.streaming = false;
   const size = Number($('resolution').value);
+  canvas.hidden = clientSide();
+  glCanvas.hidden = !clientSide();
+  client.staticPart = null;
+  client.gaussians = null;
+  if (clientSide() && !(await clientReady())) return;
   send({ config: { identity_id: viewer.identityId, policy: 'LATEST', camera: { orbit: state.camera },
                    output: { format: $('format').value, width: size, height: size } } });
 }
@@ -172,11 +199,15 @@ function onEvent(event) {
   } else if (event.config) {
     viewer.streaming = true;
     viewer.streamIdentityId = event.config.identity_id;
+    const bg = event.config.output.background || [];
+    client.background = bg.length === 3 ? bg.map(Number) : [1, 1, 1];
     setStatus(`streaming ${event.config.output.width}×${event.config.output.height} ${event.config.output.format}, ` +
               `${viewer.model.info.gaussians} Gaussians`);
     sendFrame();
   } else if (event.frame) {
     pendingInfo = event.frame;
+  } else if (event.gaussian_static) {
+    pendingStatic = event.gaussian_static;
   } else if (event.error) {
     viewer.errors.push(event.error.message);
     $('create-photo').disabled = false;
@@ -189,6 +220,13 @@ function onEvent(event) {
 // frame first, and drawing in completion order could leave an older frame on the canvas for good
 // once the controls stop moving. A frame that fails to decode or draw is reported and skipped.
 let drawn = Promise.resolve();
+
+function onBinary(buffer) {
+  received.push([performance.now(), buffer.byteLength]);
+  if (pendingStatic) return onStatic(buffer);
+  if (pendingInfo && pendingInfo.format === 'GAUSSIANS_Q') return onGaussians(buffer);
+  onImage(buffer);
+}
 
 function onImage(buffer) {
   const info = pendingInfo, identity = viewer.streamIdentityId;
@@ -209,6 +247,75 @@ function onImage(buffer) {
   });
 }
 
+// ---- client-side rendering (GAUSSIANS_Q) ---------------------------------------------------
+
+// Loads npm's fzstd (served by gaia-server from --web-modules) and WebGL2, once; false, with the
+// reason on the status line, when either is missing.
+function clientReady() {
+  if (!client.loading) {
+    client.loading = new Promise((resolve, reject) => {
+      if (globalThis.fzstd) return resolve();
+      const script = Object.assign(document.createElement('script'), { src: '/modules/fzstd.js' });
+      script.onload = resolve;
+      script.onerror = () => reject(new Error('/modules/fzstd.js did not load (gaia-server --web-modules: deploy/fetch-web-modules.sh installs it)'));
+      document.head.append(script);
+    }).then(() => { client.view = new SplatView(glCanvas); });
+  }
+  return client.loading.then(() => true, (e) => {
+    client.loading = null;
+    viewer.errors.push(`client-side rendering: ${e.message}`);
+    setStatus(`error: client-side rendering: ${e.message}`, true);
+    return false;
+  });
+}
+
+function onStatic(buffer) {
+  const info = pendingStatic;
+  pendingStatic = null;
+  try {
+    client.staticPart = GaussiansQ.readStatic(new Uint8Array(buffer));
+    viewer.client.staticBytes = Number(info.bytes);
+  } catch (e) {
+    viewer.errors.push(`static part: ${e.message}`);
+    setStatus(`error: static part: ${e.message}`, true);
+  }
+}
+
+function onGaussians(buffer) {
+  const info = pendingInfo, identity = viewer.streamIdentityId;
+  pendingInfo = null;
+  if (!client.staticPart || !client.view) return;
+  try {
+    const t0 = performance.now();
+    client.gaussians = GaussiansQ.decodeFrame(client.staticPart, new Uint8Array(buffer));
+    const t1 = performance.now();
+    client.view.setGaussians(client.gaussians);
+    viewer.client.decodeMs = t1 - t0;
+    viewer.client.uploadMs = performance.now() - t1;
+    viewer.client.frames++;
+    drawClient();
+    viewer.displayedIdentityId = identity;
+    displayed(info);
+  } catch (e) {
+    viewer.errors.push(`frame ${info.sequence}: ${e.message}`);
+    setStatus(`error: frame ${info.sequence}: ${e.message}`, true);
+    if ($('live').checked || demo) sendFrame();
+  }
+}
+
+// Draws the newest decoded Gaussians at the page's own orbit camera.
+function drawClient() {
+  const size = Number($('resolution').value);
+  const camera = SplatView.OrbitCamera(viewer.model.framing, state.camera, size, size);
+  const { sortMs, drawMs } = client.view.draw(camera, client.background);
+  Object.assign(viewer.client, { sortMs, drawMs });
+  viewer.client.draws++;
+  const c = viewer.client;
+  $('render').textContent = (c.decodeMs + c.uploadMs + sortMs + drawMs).toFixed(1);
+  $('render').title = `here: decode ${c.decodeMs.toFixed(1)} + upload ${c.uploadMs.toFixed(1)} + sort ${sortMs.toFixed(1)} + ` +
+                      `draw ${drawMs.toFixed(1)} ms`;
+}
+
 function displayed(info) {
   const now = performance.now();
   viewer.framesDisplayed++;
@@ -222,7 +329,7 @@ function displayed(info) {
   }
   frameTimes.push(now);
   const t = info.timings || {};
-  $('render').textContent = (t.render_ms || 0).toFixed(1);
+  if (!clientSide()) $('render').textContent = (t.render_ms || 0).toFixed(1);
   $('size').textContent = `${(Number(info.bytes) / 1024).toFixed(0)} KiB`;
   showStats();
   if ($('live').checked || demo) sendFrame();
@@ -239,6 +346,9 @@ function showStats() {
   while (frameTimes.length && now - frameTimes[0] > 1000) frameTimes.shift();
   viewer.fps = frameTimes.length;
   $('fps').textContent = String(viewer.fps);
+  while (received.length && now - received[0][0] > 1000) received.shift();
+  viewer.bytesPerSecond = received.reduce((sum, r) => sum + r[1], 0);
+  $('rate').textContent = (viewer.bytesPerSecond / 1024).toFixed(0);
   const l = viewer.latencies;
   $('latency').textContent = l.length ? `${percentile(l, 0.5).toFixed(0)} / ${percentile(l, 0.95).toFixed(0)}` : '–';
 }
@@ -290,7 +400,7 @@ function reset() {
 function connect() {
   socket = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
   socket.binaryType = 'arraybuffer';
-  socket.onmessage = (m) => (typeof m.data === 'string' ? onEvent(JSON.parse(m.data)) : onImage(m.data));
+  socket.onmessage = (m) => (typeof m.data === 'string' ? onEvent(JSON.parse(m.data)) : onBinary(m.data));
   socket.onclose = (e) => { viewer.streaming = false; setStatus(`disconnected (${e.code}${e.reason ? ' ' + e.reason : ''})`, true); };
 }
 
@@ -303,5 +413,6 @@ $('play').addEventListener('click', togglePlay);
 $('download').addEventListener('click', downloadPly);
 $('reset').addEventListener('click', reset);
 setInterval(showStats, 250);
-orbit();
+orbit(canvas);
+orbit(glCanvas);
 connect();

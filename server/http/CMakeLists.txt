@@ -15,7 +15,8 @@ add_custom_command(
   DEPENDS ${GAIA_VIEWER_PROTO}
   COMMENT "protoc server/http/viewer.proto")
 
-file(GLOB GAIA_WEB_ASSETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*)
+file(GLOB GAIA_WEB_ASSETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*.html ${PROJECT_SOURCE_DIR}/web/*.js
+     ${PROJECT_SOURCE_DIR}/web/*.css ${PROJECT_SOURCE_DIR}/web/*.svg)
 string(REPLACE ";" "|" GAIA_WEB_ASSET_LIST "${GAIA_WEB_ASSETS}")
 set(GAIA_WEB_ASSETS_CC ${CMAKE_CURRENT_BINARY_DIR}/web_assets_data.cc)
 add_custom_command(

@@ -60,6 +60,15 @@ void AnimateBridge::Deliver() {
       if (last) callbacks_.on_frame(assembling_);
       break;
     }
+    case v1::AnimateResponse::kGaussianStatic: {
+      v1::GaussianStatic& chunk = *reading_.mutable_gaussian_static();
+      if (chunk.chunk_index() == 0) assembling_static_.clear();
+      assembling_static_.append(chunk.payload());
+      if (chunk.chunk_count() <= 1 || chunk.chunk_index() == chunk.chunk_count() - 1) {
+        if (callbacks_.on_static) callbacks_.on_static(assembling_static_);
+      }
+      break;
+    }
     default:  // keepalives, in-band status (the stream's status follows), stats
       break;
   }

@@ -6,7 +6,8 @@
 //
 //   writes   the StreamConfig, then frames, one write in flight; a frame sent while one is being
 //            written waits in a single slot, and a newer one replaces it (latest-wins).
-//   reads    whole frames (chunks joined) go to `on_frame`; the accepted config to `on_config`.
+//   reads    whole frames (chunks joined) go to `on_frame`; the accepted config to `on_config`; a
+//            Gaussian stream's static part (chunks joined) to `on_static`, before its first frame.
 //   end      `on_done` once with the stream's status (Cancel ends it with CANCELLED).
 //
 // Callbacks run on gRPC's threads. The bridge keeps itself alive until the stream is done.
@@ -31,6 +32,7 @@ class AnimateBridge : public grpc::ClientBidiReactor<v1::AnimateRequest, v1::Ani
   struct Callbacks {
     std::function<void(const v1::StreamConfig&)> on_config;
     std::function<void(const v1::Frame&)> on_frame;  // payload whole
+    std::function<void(const std::string&)> on_static;  // GaussianStatic payload, whole
     std::function<void(const grpc::Status&)> on_done;
   };
 
@@ -57,6 +59,7 @@ class AnimateBridge : public grpc::ClientBidiReactor<v1::AnimateRequest, v1::Ani
   bool write_in_flight_ = false, done_ = false;
   v1::AnimateResponse reading_;
   v1::Frame assembling_;
+  std::string assembling_static_;
 };
 
 }  // namespace gaia

@@ -63,6 +63,12 @@ void HttpSession::Route() {
     if (!get) return Respond(http::status::method_not_allowed, kText, path + ": GET only\n");
     return Respond(http::status::ok, asset->content_type, std::string(asset->bytes));
   }
+  if (path.starts_with("/modules/")) {
+    if (!get) return Respond(http::status::method_not_allowed, kText, path + ": GET only\n");
+    if (const std::string* js = context_.modules.Find(path)) return Respond(http::status::ok, "text/javascript; charset=utf-8", *js);
+    return Respond(http::status::not_found, kText,
+                   path + ": not found (gaia-server --web-modules: deploy/fetch-web-modules.sh installs the page's npm modules)\n");
+  }
   if (path == "/api/demo_track") {
     if (!get) return Respond(http::status::method_not_allowed, kText, path + ": GET only\n");
     return Respond(http::status::ok, "application/json", context_.demo_track_json);

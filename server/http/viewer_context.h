@@ -10,6 +10,7 @@
 
 #include "gaia/v1/avatar.grpc.pb.h"
 #include "server/avatar_runtime.h"
+#include "server/http/web_modules.h"
 #include "viewer.pb.h"
 
 namespace gaia {
@@ -24,6 +25,7 @@ struct ViewerContext {
   std::shared_ptr<boost::asio::io_context> io;   // shared: gRPC callbacks may post after it stopped
   viewer::ViewerModel model;                      // sent to each page on connect
   std::string demo_track_json;                    // GET /api/demo_track
+  WebModules modules;                             // GET /modules/NAME (--web-modules)
 };
 
 }  // namespace gaia

@@ -5,6 +5,7 @@
 #include "absl/strings/str_format.h"
 #include "common/demo_track.h"
 #include "common/flame_frame.h"
+#include "core/head/face_anchors.h"
 #include "core/head/procedural_head.h"
 #include "server/http/http_session.h"
 
@@ -19,6 +20,10 @@ constexpr double kDemoSeconds = 6, kDemoFps = 25;
 viewer::ViewerModel ModelOf(const AvatarRuntime& runtime) {
   viewer::ViewerModel model;
   runtime.FillModelInfo(model.mutable_info());
+  const OrbitParams framing = FramingOrbit(runtime.anchors(), 0, 0, 1.0);
+  for (int i = 0; i < 3; ++i) model.mutable_framing()->add_target(framing.target[i]);
+  model.mutable_framing()->set_radius(framing.radius);
+  model.mutable_framing()->set_normalized_focal(framing.normalized_focal);
   if (runtime.options().head_model == "procedural") {  // a FLAME npz's components have no names
     for (int i = 0; i < kProceduralNumSemanticExpr; ++i) model.add_expr_names(std::string(ProceduralExprName(i)));
     for (int i = 0; i < kProceduralNumSemanticShape; ++i) model.add_shape_names(std::string(ProceduralShapeName(i)));
@@ -46,9 +51,10 @@ ViewerServer::ViewerServer(ViewerContext context) : context_(std::move(context))
 
 absl::StatusOr<std::unique_ptr<ViewerServer>> ViewerServer::Start(AvatarRuntime& runtime,
                                                                   std::shared_ptr<grpc::Channel> channel,
-                                                                  const std::string& host, int port) {
+                                                                  const std::string& host, int port,
+                                                                  WebModules modules) {
   ViewerContext context{runtime, v1::AvatarService::NewStub(channel), std::make_shared<boost::asio::io_context>(),
-                        ModelOf(runtime), DemoTrackJson()};
+                        ModelOf(runtime), DemoTrackJson(), std::move(modules)};
   std::unique_ptr<ViewerServer> server(new ViewerServer(std::move(context)));
   boost::system::error_code ec;
   const auto address = boost::asio::ip::make_address(host, ec);

@@ -4,7 +4,7 @@
 // host:port (0 = any free port) and serves HttpSessions on one io thread; the pages' frames come
 // from the AvatarService over `channel`, the server's in-process channel.
 //
-//   auto viewer = ViewerServer::Start(runtime, server->InProcessChannel(args), "127.0.0.1", 0);
+//   auto viewer = ViewerServer::Start(runtime, server->InProcessChannel(args), "127.0.0.1", 0, modules);
 //   std::printf("viewer on http://127.0.0.1:%d\n", (*viewer)->port());
 #pragma once
 
@@ -25,7 +25,8 @@ class ViewerServer {
   // UNAVAILABLE naming the address when it cannot listen.
   static absl::StatusOr<std::unique_ptr<ViewerServer>> Start(AvatarRuntime& runtime,
                                                              std::shared_ptr<grpc::Channel> channel,
-                                                             const std::string& host, int port);
+                                                             const std::string& host, int port,
+                                                             WebModules modules);
   ~ViewerServer();  // closes the listener and every connection (their streams are cancelled)
 
   int port() const { return port_; }

@@ -114,7 +114,9 @@ void ViewerSocket::StartStream(const v1::StreamConfig& config) {
   width_ = output.ok() ? output->width : 512;  // the service reports a bad output itself
   height_ = output.ok() ? output->height : 512;
   expr_dim_ = config.expr_dim() == 0 ? limits.expr_dim : config.expr_dim();
+  format_ = config.output().format();
   received_.clear();
+  std::erase_if(outbox_, [](const Outgoing& o) { return !o.binary.empty(); });  // the old stream's
   const uint64_t generation = ++generation_;
   AnimateBridge::Callbacks callbacks;
   callbacks.on_config = [post = Poster(), generation](const v1::StreamConfig& accepted) {
@@ -127,6 +129,11 @@ void ViewerSocket::StartStream(const v1::StreamConfig& config) {
   callbacks.on_frame = [post = Poster(), generation](const v1::Frame& frame) {
     post([frame, generation](ViewerSocket& s) {
       if (generation == s.generation_) s.SendFrame(frame);
+    });
+  };
+  callbacks.on_static = [post = Poster(), generation](const std::string& payload) {
+    post([payload, generation](ViewerSocket& s) {
+      if (generation == s.generation_) s.SendStatic(payload);
     });
   };
   callbacks.on_done = [post = Poster(), generation](const grpc::Status& status) {
@@ -183,7 +190,7 @@ std::function<void(std::function<void(ViewerSocket&)>)> ViewerSocket::Poster() {
 }
 
 void ViewerSocket::SendEvent(const viewer::ViewerEvent& event) {
-  outbox_.push_back({EventJson(event), ""});
+  outbox_.push_back({EventJson(event), "", false});
   Write();
 }
 
@@ -196,7 +203,7 @@ void ViewerSocket::SendError(int code, const std::string& message, bool stream_e
 }
 
 void ViewerSocket::SendFrame(const v1::Frame& frame) {
-  std::erase_if(outbox_, [](const Outgoing& o) { return !o.image.empty(); });  // stale now
+  std::erase_if(outbox_, [](const Outgoing& o) { return o.frame; });  // stale now
   viewer::ViewerEvent event;
   viewer::FrameInfo* info = event.mutable_frame();
   info->set_sequence(frame.sequence());
@@ -207,7 +214,15 @@ void ViewerSocket::SendFrame(const v1::Frame& frame) {
   info->set_bytes(static_cast<int64_t>(frame.payload().size()));
   if (auto it = received_.find(frame.sequence()); it != received_.end()) info->set_server_ms(MsSince(it->second));
   received_.erase(received_.begin(), received_.upper_bound(frame.sequence()));
-  outbox_.push_back({EventJson(event), frame.payload()});
+  outbox_.push_back({EventJson(event), frame.payload(), true});
+  Write();
+}
+
+void ViewerSocket::SendStatic(const std::string& payload) {
+  viewer::ViewerEvent event;
+  event.mutable_gaussian_static()->set_format(format_);
+  event.mutable_gaussian_static()->set_bytes(static_cast<int64_t>(payload.size()));
+  outbox_.push_back({EventJson(event), payload, false});
   Write();
 }
 
@@ -216,7 +231,7 @@ void ViewerSocket::Write() {
   writing_ = std::move(outbox_.front());
   outbox_.pop_front();
   write_in_flight_ = true;
-  writing_image_ = false;
+  writing_binary_ = false;
   ws_.text(true);
   ws_.async_write(boost::asio::buffer(writing_.text),
                   [self = shared_from_this()](beast::error_code ec, size_t) { self->OnWrite(ec); });
@@ -227,10 +242,10 @@ void ViewerSocket::OnWrite(beast::error_code ec) {
     closed_ = true;
     return;
   }
-  if (!writing_image_ && !writing_.image.empty()) {
-    writing_image_ = true;
+  if (!writing_binary_ && !writing_.binary.empty()) {
+    writing_binary_ = true;
     ws_.binary(true);
-    ws_.async_write(boost::asio::buffer(writing_.image),
+    ws_.async_write(boost::asio::buffer(writing_.binary),
                     [self = shared_from_this()](beast::error_code ec, size_t) { self->OnWrite(ec); });
     return;
   }

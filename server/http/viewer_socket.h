@@ -13,8 +13,10 @@
 //                    with `photo` (base64, the proto3 JSON of bytes) the service fits a photo
 //                    identity, exactly as over gRPC.
 //
-// The server sends ViewerEvents as text and, after each `frame` event, the image as one binary
-// message. Frames waiting to be sent are replaced by newer ones (latest-wins on the way out too).
+// The server sends ViewerEvents as text and, after each `frame` event, the image (or GAUSSIANS_*
+// payload) as one binary message; a Gaussian stream's static part goes once, before its frames,
+// as a `gaussian_static` event and one binary message. Frames waiting to be sent are replaced by
+// newer ones (latest-wins on the way out too); a new config drops what the old stream queued.
 // Malformed JSON, binary messages, text over kMaxViewerRequestBytes (other than a create_identity
 // with a photo) and text over kMaxViewerPhotoRequestBytes are `error` events and the socket stays
 // open: messages are read in pieces, and one over the limit is read to its end and dropped.
@@ -54,7 +56,8 @@ class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
   using Clock = std::chrono::steady_clock;
   struct Outgoing {
     std::string text;
-    std::string image;  // frames: the binary message after `text`
+    std::string binary;  // frames and static parts: the binary message after `text`
+    bool frame = false;  // a frame (replaced by a newer one while it waits)
   };
 
   void Read();
@@ -72,6 +75,7 @@ class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
   void SendEvent(const viewer::ViewerEvent& event);
   void SendError(int code, const std::string& message, bool stream_ended = false);
   void SendFrame(const v1::Frame& frame);
+  void SendStatic(const std::string& payload);
   void Write();
   void OnWrite(boost::beast::error_code ec);
 
@@ -81,10 +85,11 @@ class ViewerSocket : public std::enable_shared_from_this<ViewerSocket> {
   size_t message_bytes_ = 0;           // of the message being read, so far
   std::deque<Outgoing> outbox_;
   Outgoing writing_;
-  bool write_in_flight_ = false, writing_image_ = false, closed_ = false;
+  bool write_in_flight_ = false, writing_binary_ = false, closed_ = false;
   std::shared_ptr<AnimateBridge> bridge_;
   uint64_t generation_ = 0;  // of bridge_; events of older streams are ignored
   int expr_dim_ = 0, width_ = 0, height_ = 0;
+  v1::OutputFormat format_ = v1::JPEG;  // of the stream
   std::map<uint64_t, Clock::time_point> received_;  // frame sequence → its receipt
 };
 

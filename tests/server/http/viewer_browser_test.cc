@@ -59,16 +59,23 @@ TEST(ViewerBrowser, SliderChangesTheImageAndTheFpsReadoutIsLive) {
   const fs::path screenshot = wanted ? fs::path(wanted) : scratch / "viewer.png";
   const char* wanted_photo = std::getenv("GAIA_VIEWER_PHOTO_SCREENSHOT");
   const fs::path photo_screenshot = wanted_photo ? fs::path(wanted_photo) : scratch / "viewer-photo.png";
+  const char* wanted_client = std::getenv("GAIA_VIEWER_CLIENT_SCREENSHOT");
+  const fs::path client_screenshot = wanted_client ? fs::path(wanted_client) : scratch / "viewer-client.png";
   const CommandResult run = RunCommand(
       "NODE_PATH=" + (node_dir / "node_modules").string() + " node",
       (kScriptDir / "viewer_test.js").string() + " --url " + server->url() + " --screenshot " + screenshot.string() +
           " --profile " + (scratch / "chromium-profile").string() + " --photo-screenshot " +
-          photo_screenshot.string());
+          photo_screenshot.string() + " --client-screenshot " + client_screenshot.string());
   std::cout << run.output;
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("ok: the displayed image changed after the slider moved"), std::string::npos);
   EXPECT_TRUE(std::regex_search(run.output, std::regex("ok: FPS readout is [1-9][0-9]* > 0")));
   EXPECT_TRUE(std::regex_search(run.output, std::regex("latency_ms median=[0-9.]+ p95=[0-9.]+ samples=40")));
+  // Client-side rendering: GAUSSIANS_Q splatted in WebGL2 is the server's PNG of the same frame.
+  EXPECT_NE(run.output.find("ok: the WebGL2 render matches the server's PNG of the same frame"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(run.output, std::regex("client_side psnr=[0-9.]+ worst=[0-9]+ over3=[0-9.]+%")));
+  EXPECT_TRUE(std::regex_search(run.output, std::regex("client_side fps=[1-9][0-9]* kib_per_second=[1-9][0-9]* ")));
+  EXPECT_NE(run.output.find("ok: the drag sent no frame to the server"), std::string::npos);
   // Create from photo: the astronaut gives a new identity on the canvas; no face and > 10 MiB are errors.
   EXPECT_NE(run.output.find("ok: the photo identity is displayed (the canvas changed)"), std::string::npos);
   EXPECT_TRUE(std::regex_search(run.output, std::regex("photo_ms create=[0-9]+ first_frame=[0-9]+")));

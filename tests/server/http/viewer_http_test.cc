@@ -4,7 +4,11 @@
 #include <regex>
 #include <string>
 
+#include <filesystem>
+#include <fstream>
+
 #include "absl/strings/escaping.h"
+#include "core/encode/gaussian_quantized.h"
 #include "core/encode/image_encoder.h"
 #include "core/io/file_bytes.h"
 #include "core/io/ply.h"
@@ -152,6 +156,47 @@ TEST(ViewerSocket, CreatesContentAddressedIdentitiesAndStreamsJpegFrames) {
   EXPECT_EQ(image.substr(0, 2), "\xFF\xD8") << "a JPEG file";
 }
 
+// Client-side rendering: a GAUSSIANS_Q stream sends its static part once (a gaussian_static event
+// and a binary message), then frames whose payloads decode against it; the model says how the
+// server places an orbit camera.
+TEST(ViewerSocket, GaussiansQStreamsSendTheStaticPartThenFramesThatDecode) {
+  auto server = ServerProcess::StartWithViewer(kSmall);
+  ASSERT_TRUE(server);
+  ViewerSocketClient socket(server->http_port());
+  const json model = socket.ReadEvent("model");
+  ASSERT_EQ(model["framing"]["target"].size(), 3u);
+  EXPECT_GT(model["framing"]["radius"].get<double>(), 0.1);
+  EXPECT_NEAR(model["framing"]["normalized_focal"].get<double>(), 4.2647, 1e-9);
+  const std::string id = CreateIdentity(socket, 3);
+  json config = Config(id, 96);
+  config["config"]["output"]["format"] = "GAUSSIANS_Q";
+  socket.Send(config);
+  EXPECT_EQ(socket.ReadEvent("config")["output"]["format"], "GAUSSIANS_Q");
+  const json info = socket.ReadEvent("gaussian_static");
+  const std::string static_bytes = socket.ReadImage();
+  EXPECT_EQ(info["format"], "GAUSSIANS_Q");
+  EXPECT_EQ(info["bytes"], std::to_string(static_bytes.size()));
+  absl::StatusOr<GaussianQuantizedStatic> part = DecodeGaussianQuantizedStatic(static_bytes);
+  ASSERT_TRUE(part.ok()) << part.status();
+  EXPECT_EQ(part->canonical.size(), model["info"]["gaussians"].get<int>());
+  for (int sequence : {5, 6}) {
+    socket.Send(json{{"frame", {{"sequence", sequence}, {"jaw_pose", {0.2, 0, 0}}, {"rotation", {0, 0.3, 0}}}}});
+    const json frame = socket.ReadEvent("frame");
+    const std::string payload = socket.ReadImage();
+    EXPECT_EQ(frame["format"], "GAUSSIANS_Q");
+    EXPECT_EQ(frame["bytes"], std::to_string(payload.size()));
+    GaussianCloud cloud;
+    absl::StatusOr<uint64_t> decoded = ApplyGaussianQuantized(payload, *part, cloud);
+    ASSERT_TRUE(decoded.ok()) << decoded.status();
+    EXPECT_EQ(*decoded, static_cast<uint64_t>(sequence));
+  }
+  // A new config: the new stream's static part again, before its frames.
+  socket.Send(config);
+  socket.ReadEvent("config");
+  EXPECT_EQ(socket.ReadEvent("gaussian_static")["format"], "GAUSSIANS_Q");
+  EXPECT_EQ(socket.ReadImage().substr(0, 8), "GAIAQS01");
+}
+
 TEST(ViewerSocket, BadMessagesAreErrorsNamingTheFieldAndTheStreamGoesOn) {
   auto server = ServerProcess::StartWithViewer(kSmall);
   ASSERT_TRUE(server);
@@ -277,6 +322,34 @@ TEST(ViewerSocket, PagesCountAgainstMaxStreams) {
   EXPECT_EQ(refused["code"], 8) << "RESOURCE_EXHAUSTED";
   EXPECT_EQ(refused["message"], "streams: 1 open, the limit is 1 (--max-streams)");
   EXPECT_EQ(refused["stream_ended"], true);
+}
+
+// --web-modules: the page's npm JavaScript is served from it at /modules/; other names are 404
+// naming the install script; a given folder without fzstd.js stops the server naming the flag.
+TEST(ViewerHttp, ServesTheWebModulesFolder) {
+  const std::filesystem::path dir = ScratchDir() / "web-modules";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "fzstd.js") << "/* fzstd stand-in */ self.fzstd = {};\n";
+  auto server = ServerProcess::StartWithViewer(With({"--web-modules", dir.string()}));
+  ASSERT_TRUE(server);
+  const HttpReply js = HttpRequest(server->http_port(), http::verb::get, "/modules/fzstd.js");
+  EXPECT_EQ(js.status, 200);
+  EXPECT_EQ(js.content_type, "text/javascript; charset=utf-8");
+  EXPECT_EQ(js.body, "/* fzstd stand-in */ self.fzstd = {};\n");
+  const HttpReply other = HttpRequest(server->http_port(), http::verb::get, "/modules/other.js");
+  EXPECT_EQ(other.status, 404);
+  EXPECT_NE(other.body.find("deploy/fetch-web-modules.sh"), std::string::npos) << other.body;
+  EXPECT_EQ(HttpRequest(server->http_port(), http::verb::post, "/modules/fzstd.js").status, 405);
+  for (const std::string script : {"/gaussians_q.js", "/splat_view.js"}) {
+    EXPECT_EQ(HttpRequest(server->http_port(), http::verb::get, script).status, 200) << script;
+  }
+
+  const std::filesystem::path empty = ScratchDir() / "no-modules";
+  std::filesystem::create_directories(empty);
+  const CommandResult r = RunCommand(GAIA_SERVER_BINARY, "--port 0 --http-port 0 --web-modules " + empty.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--web-modules: " + (empty / "fzstd.js").string() + " is missing or empty"), std::string::npos)
+      << r.output;
 }
 
 TEST(ViewerFlags, HttpPortIsRefusedWithAuthTokens) {

@@ -3,6 +3,7 @@
 //
 //   node viewer_test.js --url http://127.0.0.1:P/ --screenshot OUT.png --profile DIR [--samples N]
 //                       [--resolution R] [--continuous 1|0] [--photo FILE] [--photo-screenshot OUT.png]
+//                       [--client-screenshot OUT.png]
 //
 // Asserts: the page loads and streams; moving a slider changes the displayed image; the FPS
 // readout is live and > 0; no page errors. Then "Create from photo": FILE (default skimage's
@@ -14,7 +15,11 @@
 // with continuous streaming on (default) or off, and prints "latency_ms median=… p95=…
 // samples=N resolution=R …" and the server's share (socket receipt → frame sent) as
 // "server_ms median=… p95=…"; writes the screenshot; prints
-// "viewer_test: ok" last. Every step is logged with its start time; a step that does not finish
+// "viewer_test: ok" last. Client-side rendering: the format GAUSSIANS_Q renders a turned head with
+// an open jaw in WebGL2 within PSNR ≥ 40 dB and ≤ 1 % of pixels > 3 levels of the server's PNG of
+// the same frame ("client_side psnr=… worst=… over3=…%"), its FPS and bytes/s readouts are live
+// ("client_side fps=… kib_per_second=… static_bytes=… decode_ms=… upload_ms=… sort_ms=… draw_ms=…"), and an
+// orbit drag redraws in the page without sending a frame. Every step is logged with its start time; a step that does not finish
 // within kStepTimeoutMs (a hang guard, not a speed limit: each takes well under a second on an idle
 // machine) fails the run naming the step and printing the page's state. Exits 1 naming the
 // failed check or step.
@@ -65,6 +70,109 @@ function canvasDigest(page) {
     const digest = await crypto.subtle.digest('SHA-256', pixels);
     return [...new Uint8Array(digest)].map((b) => b.toString(16).padStart(2, '0')).join('');
   });
+}
+
+// The pixels of canvas `id` (2D or WebGL2, drawn through a 2D canvas) as RGBA bytes.
+function canvasPixels(page, id) {
+  return page.evaluate((canvasId) => {
+    const c = document.getElementById(canvasId);
+    const copy = Object.assign(document.createElement('canvas'), { width: c.width, height: c.height });
+    const g = copy.getContext('2d');
+    g.drawImage(c, 0, 0);
+    return Array.from(g.getImageData(0, 0, c.width, c.height).data);
+  }, id);
+}
+
+// Per-pixel differences of two RGBA images: PSNR over RGB, the largest channel difference, the
+// share of pixels whose largest channel difference is over `levels`.
+function compareImages(a, b, levels) {
+  let sq = 0, worst = 0, over = 0;
+  const pixels = a.length / 4;
+  for (let i = 0; i < a.length; i += 4) {
+    let pixelWorst = 0;
+    for (let c = 0; c < 3; ++c) {
+      const d = Math.abs(a[i + c] - b[i + c]);
+      sq += d * d;
+      pixelWorst = Math.max(pixelWorst, d);
+    }
+    worst = Math.max(worst, pixelWorst);
+    if (pixelWorst > levels) ++over;
+  }
+  const mse = sq / (3 * pixels);
+  return { psnr: mse === 0 ? Infinity : 10 * Math.log10(255 * 255 / mse), worst, overShare: over / pixels };
+}
+
+// Client-side rendering: the server's PNG of a turned head with an open jaw, then the same frame
+// as GAUSSIANS_Q splatted here in WebGL2; they must agree. Then the readouts, and an orbit drag
+// that redraws here without asking the server. Ends back on JPEG.
+async function clientSideRendering(page, clientScreenshot) {
+  step('client-side: pose a turned head with an open jaw, PNG from the server');
+  await setContinuous(page, false);
+  for (const [id, v] of [['head-yaw', 0.25], ['jaw', 0.15], ['expr-1', 1.0]]) await timedMove(page, id, v);
+  await page.selectOption('#format', 'PNG');
+  await page.waitForFunction(() => window.gaiaViewer.lastFormat === 'PNG' && window.gaiaViewer.lastSequence >= window.gaiaViewer.lastSent,
+                             null, { polling: 50 });
+  const server = await canvasPixels(page, 'view');
+  step('client-side: switch to GAUSSIANS_Q, wait for a frame rendered here');
+  await page.selectOption('#format', 'GAUSSIANS_Q');
+  await page.waitForFunction(() => window.gaiaViewer.lastFormat === 'GAUSSIANS_Q' && window.gaiaViewer.lastSequence >= window.gaiaViewer.lastSent,
+                             null, { polling: 50 });
+  check(await page.locator('#view-gl').isVisible() && !(await page.locator('#view').isVisible()), 'the WebGL2 canvas replaces the image canvas');
+  const here = await canvasPixels(page, 'view-gl');
+  check(here.length === server.length, `the WebGL2 canvas has the stream's size (${here.length / 4} pixels)`);
+  const d = compareImages(server, here, 3);
+  console.log(`client_side psnr=${d.psnr.toFixed(2)} worst=${d.worst} over3=${(100 * d.overShare).toFixed(3)}%`);
+  check(d.psnr >= 40 && d.overShare <= 0.01, `the WebGL2 render matches the server's PNG of the same frame ` +
+        `(PSNR ${d.psnr.toFixed(1)} dB ≥ 40, ${(100 * d.overShare).toFixed(2)}% of pixels > 3 levels off ≤ 1%)`);
+
+  // The control: the same Gaussians with band 1 left in canonical axes (not turned with the head)
+  // must miss the PNG, or the match above would not show that the buffers carry the turn.
+  await page.evaluate(() => {
+    const shown = client.gaussians, canonical = client.staticPart.sh;
+    const unturned = { ...shown, sh: shown.sh.slice() };
+    for (let i = 0; i < shown.count; ++i) for (let k = 3; k < 12; ++k) unturned.sh[12 * i + k] = canonical[12 * i + k];
+    client.view.setGaussians(unturned);
+    drawClient();
+    client.view.setGaussians(shown);
+  });
+  const control = compareImages(server, await canvasPixels(page, 'view-gl'), 3);
+  console.log(`client_side control_unturned_band1 psnr=${control.psnr.toFixed(2)} over3=${(100 * control.overShare).toFixed(3)}%`);
+  check(control.overShare > 5 * Math.max(d.overShare, 0.001), 'the control (band 1 not turned with the head) misses the PNG on many more pixels');
+  await page.evaluate(() => drawClient());
+
+  step('client-side: continuous streaming, readouts');
+  await setContinuous(page, true);
+  const frames0 = await page.evaluate(() => window.gaiaViewer.client.frames);
+  await page.waitForFunction((n) => window.gaiaViewer.client.frames >= n + 3, frames0, { polling: 50 });
+  const v = await (await page.waitForFunction(() => {
+    const fps = Number(document.getElementById('fps').textContent), rate = Number(document.getElementById('rate').textContent);
+    return fps > 0 && rate > 0 && { ...window.gaiaViewer.client, fps, rate };
+  }, null, { polling: 50 })).jsonValue();
+  check(true, `FPS (${v.fps}) and received KiB/s (${v.rate}) readouts are live`);
+  if (clientScreenshot) await page.screenshot({ path: clientScreenshot });
+  console.log(`client_side fps=${v.fps} kib_per_second=${v.rate} static_bytes=${v.staticBytes} decode_ms=${v.decodeMs.toFixed(1)} ` +
+              `upload_ms=${v.uploadMs.toFixed(1)} sort_ms=${v.sortMs.toFixed(1)} draw_ms=${v.drawMs.toFixed(1)}`);
+
+  step('client-side: orbit drag redraws here, nothing sent');
+  await setContinuous(page, false);
+  await settled(page);
+  const sent = await page.evaluate(() => window.gaiaViewer.lastSent);
+  const draws = await page.evaluate(() => window.gaiaViewer.client.draws);
+  const still = await canvasPixels(page, 'view-gl');
+  const box = await page.locator('#view-gl').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 60, box.y + box.height / 2 + 10, { steps: 6 });
+  await page.mouse.up();
+  await page.waitForFunction((n) => window.gaiaViewer.client.draws > n, draws, { polling: 20 });
+  const turned = await canvasPixels(page, 'view-gl');
+  check(compareImages(still, turned, 3).overShare > 0.01, 'the orbit drag turned the view');
+  check(await page.evaluate(() => window.gaiaViewer.lastSent) === sent, 'the drag sent no frame to the server');
+  await page.dblclick('#view-gl');
+  await setContinuous(page, true);
+  await page.selectOption('#format', 'JPEG');
+  await page.waitForFunction(() => window.gaiaViewer.lastFormat === 'JPEG', null, { polling: 50 });
+  check(true, 'back to JPEG frames');
 }
 
 // Turns the page's continuous streaming on or off.
@@ -278,6 +386,7 @@ async function main() {
     await page.screenshot({ path: screenshot });
     check((await page.evaluate(() => window.gaiaViewer.errors)).length === 0, 'no error events from the server');
 
+    await clientSideRendering(page, option('client-screenshot', ''));
     await createFromPhoto(page, () => photoRequests);
     check(errors.length === 0, `no page errors${errors.length ? ': ' + errors.join('; ') : ''}`);
     console.log('viewer_test: ok');
