@@ -5,73 +5,27 @@
 #include <fstream>
 #include <iterator>
 
-#include <Eigen/Geometry>
-
 #include "core/encode/gaussian_quantized.h"
 #include "core/rig/rig_animator.h"
 #include "core/rig/rig_frame.h"
 #include "core/rig/rig_static.h"
-#include "core/render/sh_rotation.h"
 #include "core/util/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/avatar/avatar_test_support.h"
+#include "tests/encode/quantized_test_frames.h"
 #include "tests/test_util.h"
 
 namespace gaia {
 namespace GAIA_TEST_FILE {
 
-void Store(const Eigen::Quaternionf& q, float* out) {
-  out[0] = q.w();
-  out[1] = q.x();
-  out[2] = q.y();
-  out[3] = q.z();
-}
-
-Eigen::Quaternionf RandomRotation(SplitMix64& rng) {
-  return Eigen::Quaternionf(static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()),
-                            static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()))
-      .normalized();
-}
-
 TEST(ClientsSnippet, PythonGaussiansQDecoderMatchesTheCppDecoder) {
-  const int n = 700;
-  SplitMix64 rng(11);
-  GaussianCloud canonical(n, 1), frame(n, 1);
-  std::vector<int> dynamic;
-  for (int g = 0; g < n; ++g) {
-    Store(RandomRotation(rng), canonical.rotations.data() + 4 * g);
-    for (int i = 0; i < 3; ++i) canonical.scales[3 * g + i] = static_cast<float>(std::exp(rng.Uniform(-7, -3)));
-    canonical.opacities[g] = static_cast<float>(rng.Uniform());
-    for (int i = 0; i < 12; ++i) canonical.sh[12 * g + i] = static_cast<float>(rng.Uniform(-1, 1));
-    if (g % 4 == 1) dynamic.push_back(g);
-  }
-  // The frame's canonical attributes: half the dynamic Gaussians change opacity, x scale and
-  // DC colour (the other half and the other channels stay the identity's).
-  GaussianCloud current = canonical;
-  for (size_t i = 0; i < dynamic.size(); i += 2) {
-    const int g = dynamic[i];
-    current.opacities[g] = static_cast<float>(rng.Uniform());
-    current.scales[3 * g] *= static_cast<float>(rng.Uniform(0.5, 2));
-    for (int c = 0; c < 3; ++c) current.sh[12 * g + c] = static_cast<float>(rng.Uniform(-1, 1));
-  }
-  frame = current;
-  for (float& p : frame.positions) p = static_cast<float>(rng.Uniform(-0.3, 0.3));
-  for (int g = 0; g < n; ++g) {
-    const float* q_t = canonical.rotations.data() + 4 * g;
-    const Eigen::Quaternionf r = RandomRotation(rng);
-    Store(r * Eigen::Quaternionf(q_t[0], q_t[1], q_t[2], q_t[3]), frame.rotations.data() + 4 * g);
-    RotateShBand1(r.toRotationMatrix(), current.sh.data() + 12 * g, frame.sh.data() + 12 * g);
-  }
+  const QuantizedTestFrame f = RandomQuantizedTestFrame();
+  const GaussianCloud& canonical = f.canonical;
+  const GaussianQuantizedLayout layout = f.layout();
   GaussianQuantizedEncoder encoder;
   std::string payload;
-  // The Gaussians on a 32 × 32 grid with gaps: rows, columns and runs of every kind of neighbour.
-  std::vector<int> texel;
-  for (int t = 0; static_cast<int>(texel.size()) < n; ++t) {
-    if (t % 7 != 3 && t % 11 != 5) texel.push_back(t);
-  }
-  const GaussianQuantizedLayout layout{32, texel, dynamic};
-  encoder.Encode(frame, CanonicalOf(current), CanonicalOf(canonical), layout, 314, payload);
+  encoder.Encode(f.frame, CanonicalOf(f.current), CanonicalOf(canonical), layout, 314, payload);
   const std::string static_bytes = EncodeGaussianQuantizedStatic(canonical, layout);
   auto part = DecodeGaussianQuantizedStatic(static_bytes);
   ASSERT_TRUE(part.ok()) << part.status();

@@ -23,24 +23,12 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/avatar/avatar_test_support.h"
+#include "tests/encode/quantized_test_frames.h"
 
 namespace gaia {
 namespace GAIA_TEST_FILE {
 
 using ::testing::HasSubstr;
-
-Eigen::Quaternionf RandomRotation(SplitMix64& rng) {
-  return Eigen::Quaternionf(static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()),
-                            static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()))
-      .normalized();
-}
-
-void Store(const Eigen::Quaternionf& q, float* out) {
-  out[0] = q.w();
-  out[1] = q.x();
-  out[2] = q.y();
-  out[3] = q.z();
-}
 
 // A canonical cloud (the identity), the frame's canonical attributes (`current`: two thirds of
 // the dynamic Gaussians given new scale, opacity and SH but for channel 2, the z scale, which no
@@ -59,7 +47,7 @@ Scene RandomScene(int n) {
   Scene s;
   s.canonical.Resize(n, 1);
   for (int g = 0; g < n; ++g) {
-    Store(RandomRotation(rng), s.canonical.rotations.data() + 4 * g);
+    StoreRotation(RandomRotation(rng), s.canonical.rotations.data() + 4 * g);
     for (int i = 0; i < 3; ++i) s.canonical.scales[3 * g + i] = static_cast<float>(std::exp(rng.Uniform(-8, -3)));
     s.canonical.opacities[g] = static_cast<float>(rng.Uniform());
     for (int i = 0; i < 12; ++i) s.canonical.sh[12 * g + i] = static_cast<float>(rng.Uniform(-1, 1));
@@ -87,7 +75,7 @@ Scene RandomScene(int n) {
     const Eigen::Quaternionf r = RandomRotation(rng);
     s.turn[g] = r.toRotationMatrix();
     const float* q_t = s.canonical.rotations.data() + 4 * g;
-    Store(r * Eigen::Quaternionf(q_t[0], q_t[1], q_t[2], q_t[3]), s.frame.rotations.data() + 4 * g);
+    StoreRotation(r * Eigen::Quaternionf(q_t[0], q_t[1], q_t[2], q_t[3]), s.frame.rotations.data() + 4 * g);
     const std::vector<float> canonical_sh(s.frame.sh.begin() + 12 * g, s.frame.sh.begin() + 12 * g + 12);
     RotateShBand1(s.turn[g], canonical_sh.data(), s.frame.sh.data() + 12 * g);
   }
@@ -244,13 +232,8 @@ TEST(GaussianQuantized, RenderOfAT256FrameIsWithin45DbOfFloat32) {
   frame.rotation = {0.05f, 0.3f, 0.0f};
   frame.jaw_pose = {0.2f, 0, 0};
   const GaussianCloud& cloud = avatar->Animate(frame);
-  GaussianCloud canonical(cloud.size(), 1);
-  canonical.rotations = p.identity->lifted.rotations;
-  canonical.scales = p.identity->lifted.scales;
-  canonical.opacities = p.identity->lifted.opacities;
-  canonical.sh = p.identity->lifted.sh;
-  const GaussianQuantizedLayout layout{p.rig->bindings->resolution, p.rig->bindings->texel,
-                                       p.rig->expression_gaussians};
+  const GaussianCloud canonical = IdentityCanonical(p);
+  const GaussianQuantizedLayout layout = RigLayout(p);
   GaussianQuantizedEncoder encoder;
   std::string payload;
   encoder.Encode(cloud, CanonicalOf(avatar->canonical()), CanonicalOf(canonical), layout, 0, payload);

@@ -19,16 +19,13 @@
 
 #include <zstd.h>
 
-#include <Eigen/Geometry>
-
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "core/encode/gaussian_quantized.h"
-#include "core/render/sh_rotation.h"
-#include "core/util/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/avatar/avatar_test_support.h"
+#include "tests/encode/quantized_test_frames.h"
 #include "tests/test_util.h"
 
 namespace gaia {
@@ -50,19 +47,6 @@ std::string NodeWithFzstd() {
     return "";
   }
   return absl::StrCat("NODE_PATH=", kWebModules, " node ", GAIA_SOURCE_DIR, "/tests/web/decode_gaussians_q.js");
-}
-
-void Store(const Eigen::Quaternionf& q, float* out) {
-  out[0] = q.w();
-  out[1] = q.x();
-  out[2] = q.y();
-  out[3] = q.z();
-}
-
-Eigen::Quaternionf RandomRotation(SplitMix64& rng) {
-  return Eigen::Quaternionf(static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()),
-                            static_cast<float>(rng.Normal()), static_cast<float>(rng.Normal()))
-      .normalized();
 }
 
 // An encoded stream: the static part, one frame and what the C++ decoder makes of them.
@@ -88,41 +72,10 @@ Encoded EncodeFrame(const GaussianCloud& frame, const GaussianCloud& current, co
   return e;
 }
 
-// As clients_snippet_test.cc: 700 random Gaussians on a 32 × 32 grid with gaps, a quarter of
-// them dynamic, half of those changing opacity, x scale and DC colour; random positions (the
-// residuals need escapes) and skinning rotations.
+// RandomQuantizedTestFrame (quantized_test_frames.h): a random cloud on a grid with gaps, escapes.
 Encoded RandomCloudFrame() {
-  const int n = 700;
-  SplitMix64 rng(11);
-  GaussianCloud canonical(n, 1), frame(n, 1);
-  std::vector<int> dynamic;
-  for (int g = 0; g < n; ++g) {
-    Store(RandomRotation(rng), canonical.rotations.data() + 4 * g);
-    for (int i = 0; i < 3; ++i) canonical.scales[3 * g + i] = static_cast<float>(std::exp(rng.Uniform(-7, -3)));
-    canonical.opacities[g] = static_cast<float>(rng.Uniform());
-    for (int i = 0; i < 12; ++i) canonical.sh[12 * g + i] = static_cast<float>(rng.Uniform(-1, 1));
-    if (g % 4 == 1) dynamic.push_back(g);
-  }
-  GaussianCloud current = canonical;
-  for (size_t i = 0; i < dynamic.size(); i += 2) {
-    const int g = dynamic[i];
-    current.opacities[g] = static_cast<float>(rng.Uniform());
-    current.scales[3 * g] *= static_cast<float>(rng.Uniform(0.5, 2));
-    for (int c = 0; c < 3; ++c) current.sh[12 * g + c] = static_cast<float>(rng.Uniform(-1, 1));
-  }
-  frame = current;
-  for (float& p : frame.positions) p = static_cast<float>(rng.Uniform(-0.3, 0.3));
-  for (int g = 0; g < n; ++g) {
-    const float* q_t = canonical.rotations.data() + 4 * g;
-    const Eigen::Quaternionf r = RandomRotation(rng);
-    Store(r * Eigen::Quaternionf(q_t[0], q_t[1], q_t[2], q_t[3]), frame.rotations.data() + 4 * g);
-    RotateShBand1(r.toRotationMatrix(), current.sh.data() + 12 * g, frame.sh.data() + 12 * g);
-  }
-  std::vector<int> texel;
-  for (int t = 0; static_cast<int>(texel.size()) < n; ++t) {
-    if (t % 7 != 3 && t % 11 != 5) texel.push_back(t);
-  }
-  return EncodeFrame(frame, current, canonical, {32, texel, dynamic}, 314);
+  const QuantizedTestFrame f = RandomQuantizedTestFrame();
+  return EncodeFrame(f.frame, f.current, f.canonical, f.layout(), 314);
 }
 
 // A procedural identity at T = `t`: the head turned by 0.25 rad of yaw, the jaw open by 0.2 rad,
@@ -135,17 +88,12 @@ Encoded AvatarFrame(int t) {
   params.rotation = {0.0f, 0.25f, 0.0f};
   params.jaw_pose = {0.2f, 0, 0};
   const GaussianCloud& cloud = avatar->Animate(params);
-  GaussianCloud canonical(cloud.size(), 1), current(cloud.size(), 1);
-  canonical.rotations = p.identity->lifted.rotations;
-  canonical.scales = p.identity->lifted.scales;
-  canonical.opacities = p.identity->lifted.opacities;
-  canonical.sh = p.identity->lifted.sh;
+  GaussianCloud current(cloud.size(), 1);
   const CanonicalAttributes now = CanonicalOf(avatar->canonical());
   current.scales.assign(now.scales.begin(), now.scales.end());
   current.opacities.assign(now.opacities.begin(), now.opacities.end());
   current.sh.assign(now.sh.begin(), now.sh.end());
-  return EncodeFrame(cloud, current, canonical,
-                     {p.rig->bindings->resolution, p.rig->bindings->texel, p.rig->expression_gaussians}, 27);
+  return EncodeFrame(cloud, current, IdentityCanonical(p), RigLayout(p), 27);
 }
 
 std::string ReadFile(const std::filesystem::path& path) {
