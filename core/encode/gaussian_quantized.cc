@@ -106,13 +106,6 @@ void RotationAbove(std::span<const int> above, std::span<const uint8_t> largest,
   }
 }
 
-// The dynamic Gaussians' texels (for their own prediction table).
-std::vector<int> DynamicTexels(std::span<const int> texel, std::span<const int> dynamic_index) {
-  std::vector<int> t(dynamic_index.size());
-  for (size_t i = 0; i < t.size(); ++i) t[i] = texel[static_cast<size_t>(dynamic_index[i])];
-  return t;
-}
-
 absl::Status Invalid(const char* part, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrFormat("GAUSSIANS_Q %s: %s", part, what));
 }
@@ -141,12 +134,22 @@ std::string EncodeGaussianQuantizedStatic(const GaussianCloud& canonical, const 
   return out;
 }
 
-struct GaussianQuantizedEncoder::Context {
+void GaussianQuantizedTables::Update(const GaussianQuantizedLayout& layout) {
+  if (layout.resolution == resolution && std::ranges::equal(layout.texel, texel) &&
+      std::ranges::equal(layout.dynamic_index, dynamic_index)) {
+    return;
+  }
+  resolution = layout.resolution;
+  texel.assign(layout.texel.begin(), layout.texel.end());
+  dynamic_index.assign(layout.dynamic_index.begin(), layout.dynamic_index.end());
+  above = ItemsAbove(texel, resolution);
+  dynamic_above = SubsetItemsAbove(texel, dynamic_index, resolution);
+}
+
+// The layout (and its prediction tables) and the scratch of one stream's frames.
+struct GaussianQuantizedEncoder::Context : GaussianQuantizedTables {
   // The body is compressed as kZstdFrames frames of consecutive parts, concurrently on a pool.
   ZstdCompressor cctx[kZstdFrames] = {NewFastCompressor(), NewFastCompressor()};
-  // The layout the prediction tables were built for.
-  int resolution = -1;
-  std::vector<int> texel, dynamic_index, above, dynamic_above;
   std::vector<uint16_t> values[kEscapedFields];  // positions x, y, z; the kept rotation components
   std::vector<uint16_t> escapes[kEscapedFields];
   std::vector<uint8_t> largest;
@@ -154,18 +157,6 @@ struct GaussianQuantizedEncoder::Context {
   std::vector<uint8_t> codes[2];               // one channel's codes, for each of the two PutDynamic parts
   std::vector<uint8_t> scratch[kZstdFrames];   // zstd's output buffers
   std::string packed[kZstdFrames];             // the zstd frames
-
-  void Prepare(const GaussianQuantizedLayout& layout) {
-    if (layout.resolution == resolution && std::ranges::equal(layout.texel, texel) &&
-        std::ranges::equal(layout.dynamic_index, dynamic_index)) {
-      return;
-    }
-    resolution = layout.resolution;
-    texel.assign(layout.texel.begin(), layout.texel.end());
-    dynamic_index.assign(layout.dynamic_index.begin(), layout.dynamic_index.end());
-    above = ItemsAbove(texel, resolution);
-    dynamic_above = ItemsAbove(DynamicTexels(texel, dynamic_index), resolution);
-  }
 
   // Channels [first, last)'s changes, channel-major into `deltas`: ln(s / s_identity) (0
   // without a log where s did not change), o − o_identity, sh − sh_identity.
@@ -259,7 +250,7 @@ void GaussianQuantizedEncoder::Encode(const GaussianCloud& frame, const Canonica
                                       const CanonicalAttributes& identity, const GaussianQuantizedLayout& layout,
                                       uint64_t sequence, std::string& out, ThreadPool* pool) {
   Context& c = *context_;
-  c.Prepare(layout);
+  c.Update(layout);
   const size_t n = static_cast<size_t>(frame.size());
   const size_t d = c.dynamic_index.size();
   float box_min[3], box_max[3];
@@ -381,7 +372,7 @@ absl::StatusOr<GaussianQuantizedStatic> DecodeGaussianQuantizedStatic(std::strin
   }
   part.resolution = static_cast<int>(resolution);
   part.above = ItemsAbove(part.texel, part.resolution);
-  part.dynamic_above = ItemsAbove(DynamicTexels(part.texel, part.dynamic_index), part.resolution);
+  part.dynamic_above = SubsetItemsAbove(part.texel, part.dynamic_index, part.resolution);
   return part;
 }
 

@@ -46,6 +46,14 @@ struct GaussianQuantizedLayout {
   std::span<const int> dynamic_index;  // [D] Gaussian indices
 };
 
+// A layout held with its prediction tables (texel_prediction.h: ItemsAbove over all Gaussians and
+// over the dynamic ones): the encoders' per-stream cache, rebuilt only when the layout changes.
+struct GaussianQuantizedTables {
+  int resolution = -1;
+  std::vector<int> texel, dynamic_index, above, dynamic_above;
+  void Update(const GaussianQuantizedLayout& layout);
+};
+
 // Canonical (unskinned) attributes of N Gaussians: linear scales [N, 3], opacities [N], SH of
 // degree 1 in canonical axes [N, 4, 3] (a LiftedAttributes' or a GaussianCloud's fields).
 struct CanonicalAttributes {

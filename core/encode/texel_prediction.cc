@@ -40,6 +40,12 @@ std::vector<int> ItemsAbove(std::span<const int> texel, int resolution) {
   return above;
 }
 
+std::vector<int> SubsetItemsAbove(std::span<const int> texel, std::span<const int> subset, int resolution) {
+  std::vector<int> subset_texel(subset.size());
+  for (size_t i = 0; i < subset.size(); ++i) subset_texel[i] = texel[static_cast<size_t>(subset[i])];
+  return ItemsAbove(subset_texel, resolution);
+}
+
 void PredictResiduals(std::span<const uint16_t> a, std::span<const int> above, int bits, std::span<uint16_t> z) {
   Predict(a, above, bits, z);
 }

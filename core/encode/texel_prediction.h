@@ -51,6 +51,9 @@ inline void PutEscaped(uint32_t z, uint8_t& byte, std::vector<uint16_t>& escapes
 // [n] for each item the index of the item on the texel right above it (texel − T, same column),
 // or −1. `texel` increasing; only earlier items are ever named (above(k) < k).
 std::vector<int> ItemsAbove(std::span<const int> texel, int resolution);
+// ItemsAbove of the sub-list `subset` (increasing indices into `texel`), indices into the subset:
+// the table of GAUSSIANS_Q's and RIG's dynamic Gaussians.
+std::vector<int> SubsetItemsAbove(std::span<const int> texel, std::span<const int> subset, int resolution);
 
 // The zigzagged residuals z[k] of the w-bit values a (w ≤ 16) given `above` (entries −1 or < k).
 void PredictResiduals(std::span<const uint16_t> a, std::span<const int> above, int bits, std::span<uint16_t> z);

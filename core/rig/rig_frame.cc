@@ -72,34 +72,21 @@ void ApplyChange(const LiftedAttributes& identity, const float* delta, size_t g,
 
 RigFrameEncoder::RigFrameEncoder() : zstd_(NewFastCompressor()) {}
 
-void RigFrameEncoder::Prepare(const GaussianQuantizedLayout& layout) {
-  if (layout.resolution == resolution_ && std::ranges::equal(layout.texel, texel_) &&
-      std::ranges::equal(layout.dynamic_index, dynamic_index_)) {
-    return;
-  }
-  resolution_ = layout.resolution;
-  texel_.assign(layout.texel.begin(), layout.texel.end());
-  dynamic_index_.assign(layout.dynamic_index.begin(), layout.dynamic_index.end());
-  std::vector<int> dynamic_texels(dynamic_index_.size());
-  for (size_t i = 0; i < dynamic_texels.size(); ++i) dynamic_texels[i] = texel_[static_cast<size_t>(dynamic_index_[i])];
-  dynamic_above_ = ItemsAbove(dynamic_texels, resolution_);
-}
-
 void RigFrameEncoder::Encode(const FlameParams& frame, int expr_dim, const LiftedAttributes& current,
                              const LiftedAttributes& identity, const GaussianQuantizedLayout& layout,
                              uint64_t sequence, std::string& out) {
-  Prepare(layout);
-  const size_t d = dynamic_index_.size();
+  layout_.Update(layout);
+  const size_t d = layout_.dynamic_index.size();
   deltas_.resize(kRigChannels * d);
   for (size_t i = 0; i < d; ++i) {
-    const size_t g = static_cast<size_t>(dynamic_index_[i]);
+    const size_t g = static_cast<size_t>(layout_.dynamic_index[i]);
     for (int k = 0; k < kRigChannels; ++k) deltas_[k * d + i] = ChangeOf(current, identity, g, k);
   }
   body_.resize(kRigChannels * d);
   DeltaLevels levels[kRigChannels];
   size_t coded = 0;
   for (int k = 0; k < kRigChannels; ++k) {
-    levels[k] = PutDeltaChannel(std::span<const float>(deltas_.data() + k * d, d), dynamic_above_, codes_,
+    levels[k] = PutDeltaChannel(std::span<const float>(deltas_.data() + k * d, d), layout_.dynamic_above, codes_,
                                 body_.data() + coded * d);
     if (levels[k].step > 0) ++coded;
   }

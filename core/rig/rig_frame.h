@@ -45,11 +45,8 @@ class RigFrameEncoder {
               std::string& out);
 
  private:
-  void Prepare(const GaussianQuantizedLayout& layout);
-
   ZstdCompressor zstd_;
-  int resolution_ = -1;
-  std::vector<int> texel_, dynamic_index_, dynamic_above_;
+  GaussianQuantizedTables layout_;  // the stream's layout and prediction tables
   std::vector<float> deltas_;  // [kRigChannels, D]
   std::vector<uint8_t> codes_, body_, scratch_;
 };

@@ -255,9 +255,7 @@ absl::StatusOr<std::shared_ptr<const RigStatic>> DecodeRigStatic(std::string_vie
   if (!Increasing(part->dynamic_index, n)) {
     return InvalidStatic(absl::StrFormat("dynamic_index is not increasing below N = %d", n));
   }
-  std::vector<int> dynamic_texels(d);
-  for (uint32_t i = 0; i < d; ++i) dynamic_texels[i] = (*bindings)->texel[part->dynamic_index[i]];
-  part->dynamic_above = ItemsAbove(dynamic_texels, static_cast<int>(t));
+  part->dynamic_above = SubsetItemsAbove((*bindings)->texel, part->dynamic_index, static_cast<int>(t));
   auto rig = std::make_shared<AvatarRig>();
   rig->head = head;
   rig->bindings = *bindings;
