@@ -74,7 +74,9 @@ gaia_fuzz_link(fuzz_gaussian_buffers)
 add_executable(fuzz_rig rig_fuzz.cc ${PROJECT_SOURCE_DIR}/core/rig/rig_static.cc ${PROJECT_SOURCE_DIR}/core/rig/rig_frame.cc
                ${PROJECT_SOURCE_DIR}/core/uv/skinning_bindings.cc ${PROJECT_SOURCE_DIR}/core/head/lbs.cc
                ${PROJECT_SOURCE_DIR}/core/head/kinematics.cc ${PROJECT_SOURCE_DIR}/core/encode/delta_channels.cc
-               ${PROJECT_SOURCE_DIR}/core/encode/zstd_frames.cc ${PROJECT_SOURCE_DIR}/core/encode/texel_prediction.cc)
+               ${PROJECT_SOURCE_DIR}/core/encode/zstd_frames.cc ${PROJECT_SOURCE_DIR}/core/encode/texel_prediction.cc
+               ${PROJECT_SOURCE_DIR}/core/encode/gaussian_quantized.cc ${PROJECT_SOURCE_DIR}/core/encode/gaussian_buffer.cc
+               ${PROJECT_SOURCE_DIR}/core/util/parallel.cc)
 target_link_libraries(fuzz_rig PRIVATE PkgConfig::ZSTD)
 gaia_fuzz_link(fuzz_rig)
 
