@@ -25,7 +25,10 @@
 
 namespace gaia {
 
-inline constexpr int kProceduralGeneratorVersion = 3;  // 2: issue 16 (drawn shape, new head); 3: wider draws, facial hair, Fitzpatrick skin, open smile
+// 2: issue 16 (drawn shape, new head); 3: wider draws, facial hair, Fitzpatrick skin, open smile;
+// 4: a photo identity's hair colour read just above its hairline (MeasurePhotoAppearance), and
+// hair over its forehead where the photo shows some (WithPhotoAppearance).
+inline constexpr int kProceduralGeneratorVersion = 4;
 inline constexpr int kNeuralGeneratorVersion = 1;
 
 class AvatarRuntime {

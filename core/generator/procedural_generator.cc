@@ -130,19 +130,6 @@ absl::Status ValidateSpec(const IdentitySpec& spec, const HeadModel& head) {
   return absl::OkStatus();
 }
 
-// The seed's traits with a photo's skin and hair colours, and no grown facial hair.
-IdentityTraits WithPhotoAppearance(IdentityTraits t, const std::optional<IdentitySpec::PhotoAppearance>& photo) {
-  if (!photo) return t;
-  t.skin = Vec3f(photo->skin[0], photo->skin[1], photo->skin[2]);
-  if (photo->hair_seen) {
-    t.hair = Vec3f(photo->hair[0], photo->hair[1], photo->hair[2]);
-    t.brow = 0.8f * t.hair;
-  }
-  t.beard = BeardStyle::kNone;
-  t.stubble = 0;
-  return t;
-}
-
 }  // namespace
 
 ProceduralGenerator::ProceduralGenerator(std::shared_ptr<const AvatarRig> rig) : rig_(std::move(rig)) {
@@ -170,6 +157,20 @@ ProceduralGenerator::ProceduralGenerator(std::shared_ptr<const AvatarRig> rig) :
                                        regions_.part[g] == TexelPart::kLips, patterns));
     creases_.push_back(patterns);
   }
+}
+
+IdentityTraits WithPhotoAppearance(IdentityTraits t, const std::optional<IdentitySpec::PhotoAppearance>& photo) {
+  if (!photo) return t;
+  t.skin = Vec3f(photo->skin[0], photo->skin[1], photo->skin[2]);
+  if (photo->hair_seen) {
+    t.hair = Vec3f(photo->hair[0], photo->hair[1], photo->hair[2]);
+    t.brow = 0.8f * t.hair;
+    if (t.hair_style == HairStyle::kReceding) t.hairline -= kRecedingHairlineRise;
+    if (t.hair_style == HairStyle::kReceding || t.hair_style == HairStyle::kBald) t.hair_style = HairStyle::kShort;
+  }
+  t.beard = BeardStyle::kNone;
+  t.stubble = 0;
+  return t;
 }
 
 absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const IdentitySpec& spec,

@@ -24,10 +24,12 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include "core/uv/avatar_rig.h"
 #include "core/generator/generator.h"
 #include "core/generator/procedural/crease_patterns.h"
+#include "core/generator/procedural/identity_traits.h"
 #include "core/head/face_anchors.h"
 #include "core/generator/procedural/texel_regions.h"
 #include "core/generator/procedural/texel_surface.h"
@@ -37,6 +39,14 @@ namespace gaia {
 // The length of an explicit latent z the procedural generator takes (it is hashed to a seed);
 // that of the usual StyleGAN mapping input.
 inline constexpr int kProceduralZDim = 512;
+
+// A seed's traits painted a photo's measured colours (IdentitySpec::photo_appearance): its skin,
+// its hair and brows where the photo shows hair, no grown facial hair (the photo's own face is
+// textured over the seed's). Where the photo shows hair at its hairline a bald or receding style
+// would contradict it, so such a seed takes the short style at the usual hairline; the rest of the
+// seed's traits stay. Without a photo the traits are returned as drawn.
+IdentityTraits WithPhotoAppearance(IdentityTraits traits,
+                                   const std::optional<IdentitySpec::PhotoAppearance>& photo);
 
 class ProceduralGenerator : public Generator {
  public:

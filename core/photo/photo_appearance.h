@@ -6,10 +6,13 @@
 //
 //   skin   the per-channel median over two cheek disks, each centred between the nose tip (30)
 //          and the jaw line (2, 14), of radius 0.12·(outer eye corner distance, 36–45)
-//   hair   the per-channel median over a disk above the brows: centred at the brows' mid point
-//          (19, 24) moved 0.75·(chin 8 → brows) further up the face, radius 0.15 of that length;
-//          seen where the disk lies inside the photo and its colour differs from the skin by more
-//          than kHairSkinContrast (else the photo shows forehead or background there, not hair)
+//   hair   the per-channel median over a band just above the hairline: along columns from the
+//          brows' inner points (18 … 25) up the face (chin 8 → brows 19, 24), the hairline is the
+//          first run of pixels whose colour differs from the skin by more than kHairSkinContrast,
+//          from 0.1 of that length above the brows up to 0.6 of it; the band is the next 0.15 of
+//          it, pixels like the skin left out (so the background above the hair is not reached).
+//          Seen where at least half of the columns find a hairline with the band inside the photo
+//          (else the photo shows a bald head or a forehead cut off, not hair).
 //
 // Colours are display RGB in [0, 1], as the photo's pixels.
 //
@@ -23,7 +26,7 @@
 
 namespace gaia {
 
-// Euclidean distance in display RGB below which a patch above the brows is taken for skin.
+// Euclidean distance in display RGB below which a pixel above the brows is taken for skin.
 inline constexpr double kHairSkinContrast = 0.12;
 
 IdentitySpec::PhotoAppearance MeasurePhotoAppearance(const Rgb8Image& photo, const Landmarks68& landmarks);

@@ -9,13 +9,16 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/strings/match.h"
 #include "core/uv/avatar_rig.h"
 #include "core/encode/image_encoder.h"
+#include "core/generator/procedural/identity_traits.h"
 #include "core/generator/procedural_generator.h"
 #include "core/head/procedural_head.h"
 #include "core/io/file_bytes.h"
@@ -103,27 +106,30 @@ TEST(CreatePhotoIdentity, DeterministicWithTheFittedShapeAndOnlyColourChanged) {
   EXPECT_GT(colour_changed, 1000u);
 }
 
-// A synthetic photo: `skin` below the brows, `hair` from 40 px above them, landmarks of a face of
-// ~100 px whose brows sit at y = brow_y.
+// A synthetic photo: `skin` below the brows, `hair` from 40 px above them (up to `background`
+// from 60 px above them, where given), landmarks of a face of ~100 px whose brows sit at y = brow_y.
 struct SyntheticPhoto {
   Rgb8Image image;
   Landmarks68 landmarks;
 };
-SyntheticPhoto PaintedPhoto(std::array<uint8_t, 3> skin, std::array<uint8_t, 3> hair, double brow_y) {
+SyntheticPhoto PaintedPhoto(std::array<uint8_t, 3> skin, std::array<uint8_t, 3> hair, double brow_y,
+                            std::optional<std::array<uint8_t, 3>> background = std::nullopt) {
   SyntheticPhoto p;
   p.image.width = p.image.height = 256;
   p.image.rgb.resize(256 * 256 * 3);
   for (int y = 0; y < 256; ++y) {
     for (int x = 0; x < 256; ++x) {
-      const auto& c = y < brow_y - 40 ? hair : skin;
+      const auto& c = background && y < brow_y - 60 ? *background : y < brow_y - 40 ? hair : skin;
       std::copy(c.begin(), c.end(), p.image.rgb.begin() + (y * 256 + x) * 3);
     }
   }
   for (Vec2d& l : p.landmarks) l = Vec2d(128, brow_y + 50);
   p.landmarks[36] = Vec2d(98, brow_y + 15);
   p.landmarks[45] = Vec2d(158, brow_y + 15);
+  p.landmarks[18] = Vec2d(103, brow_y);
   p.landmarks[19] = Vec2d(108, brow_y);
   p.landmarks[24] = Vec2d(148, brow_y);
+  p.landmarks[25] = Vec2d(153, brow_y);
   p.landmarks[30] = Vec2d(128, brow_y + 45);
   p.landmarks[2] = Vec2d(80, brow_y + 50);
   p.landmarks[14] = Vec2d(176, brow_y + 50);
@@ -145,6 +151,42 @@ TEST(PhotoAppearance, ReadsTheSkinOnTheCheeksAndTheHairAboveTheBrows) {
   // The brows near the top: the disk above them leaves the photo.
   const SyntheticPhoto top = PaintedPhoto({200, 150, 120}, {60, 40, 20}, 45);
   EXPECT_FALSE(MeasurePhotoAppearance(top.image, top.landmarks).hair_seen);
+}
+
+TEST(PhotoAppearance, ReadsTheHairAtTheHairlineNotTheBackgroundAboveIt) {
+  // Short hair, 20 px of it, under a light wall: the band above the hairline holds only hair.
+  const SyntheticPhoto p = PaintedPhoto({200, 150, 120}, {110, 80, 45}, 120, std::array<uint8_t, 3>{205, 200, 190});
+  const IdentitySpec::PhotoAppearance a = MeasurePhotoAppearance(p.image, p.landmarks);
+  EXPECT_TRUE(a.hair_seen);
+  const std::array<float, 3> hair = {110, 80, 45};
+  for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(a.hair[k], hair[k] / 255.0f) << k;
+  // A bald head under the same wall: the forehead runs into the scalp, never the hair.
+  const SyntheticPhoto bald = PaintedPhoto({200, 150, 120}, {203, 152, 122}, 120, std::array<uint8_t, 3>{205, 200, 190});
+  EXPECT_FALSE(MeasurePhotoAppearance(bald.image, bald.landmarks).hair_seen);
+}
+
+TEST(PhotoAppearance, HairSeenInThePhotoTurnsABaldOrRecedingSeedShortHaired) {
+  int changed = 0;
+  for (uint64_t seed = 0; seed < 300; ++seed) {
+    const IdentityTraits drawn = DrawIdentityTraits(seed);
+    IdentitySpec::PhotoAppearance photo{.skin = {0.8f, 0.6f, 0.5f}, .hair = {0.4f, 0.3f, 0.2f}, .hair_seen = true};
+    const IdentityTraits seen = WithPhotoAppearance(drawn, photo);
+    photo.hair_seen = false;
+    const IdentityTraits unseen = WithPhotoAppearance(drawn, photo);
+    EXPECT_EQ(unseen.hair_style, drawn.hair_style) << seed;  // no hair to go by: the seed's style
+    EXPECT_EQ(unseen.hairline, drawn.hairline) << seed;
+    EXPECT_EQ(seen.hair_volume, drawn.hair_volume) << seed;
+    if (drawn.hair_style == HairStyle::kBald || drawn.hair_style == HairStyle::kReceding) {
+      ++changed;
+      EXPECT_EQ(seen.hair_style, HairStyle::kShort) << seed;
+      const float rise = drawn.hair_style == HairStyle::kReceding ? kRecedingHairlineRise : 0.0f;
+      EXPECT_EQ(seen.hairline, drawn.hairline - rise) << seed;
+    } else {
+      EXPECT_EQ(seen.hair_style, drawn.hair_style) << seed;
+      EXPECT_EQ(seen.hairline, drawn.hairline) << seed;
+    }
+  }
+  EXPECT_GT(changed, 20);  // male-typical seeds draw the two styles
 }
 
 TEST(PhotoAppearance, TheProceduralGeneratorPaintsThePhotosColours) {

@@ -64,7 +64,7 @@ IdentityTraits DrawIdentityTraits(uint64_t seed) {
   t.hair_style = static_cast<HairStyle>(rng.NextU64() % static_cast<uint64_t>(HairStyle::kCount));
   const bool thinning = t.hair_style == HairStyle::kReceding || t.hair_style == HairStyle::kBald;
   if (thinning && t.sex < 0.5f) t.hair_style = HairStyle::kVolume;
-  t.hairline = U(rng, 0.62f, 0.85f) + (t.hair_style == HairStyle::kReceding ? 0.3f : 0.0f);
+  t.hairline = U(rng, 0.62f, 0.85f) + (t.hair_style == HairStyle::kReceding ? kRecedingHairlineRise : 0.0f);
   t.hair_volume = t.hair_style == HairStyle::kBuzz ? U(rng, 0.001f, 0.003f)
                   : t.hair_style == HairStyle::kVolume ? U(rng, 0.016f, 0.026f)
                                                        : U(rng, 0.006f, 0.014f);

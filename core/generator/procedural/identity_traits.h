@@ -16,6 +16,9 @@ namespace gaia {
 // as kReceding).
 enum class HairStyle : int { kBuzz = 0, kShort, kSidePart, kVolume, kReceding, kBald, kCount };
 
+// How much higher a receding hairline starts than the others (IdentityTraits::hairline).
+inline constexpr float kRecedingHairlineRise = 0.3f;
+
 // Facial hair of male-typical faces: clean-shaven, beard shadow only, or grown hair over it.
 enum class BeardStyle : int { kNone = 0, kStubble, kMoustache, kGoatee, kFull, kCount };
 
