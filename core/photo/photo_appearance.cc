@@ -16,7 +16,6 @@ struct ColourSamples {
   void Add(const Rgb& c) {
     for (int k = 0; k < 3; ++k) channel[k].push_back(c[k]);
   }
-  size_t size() const { return channel[0].size(); }
 };
 
 bool InsidePhoto(const Rgb8Image& photo, const Vec2d& p) {
@@ -71,13 +70,13 @@ constexpr int kHairlineRun = 3;  // pixels unlike the skin in a row that make th
 
 bool SampleHairColumn(const Rgb8Image& photo, const Vec2d& base, const Vec2d& up, double length, const Rgb& skin,
                       ColourSamples& hair) {
-  const auto unlike_skin = [&](const Vec2d& p) { return Distance(ColourAt(photo, p), skin) > kHairSkinContrast; };
+  const auto unlike_skin = [&](const Rgb& c) { return Distance(c, skin) > kHairSkinContrast; };
   int run = 0;
   double hairline = -1;
   for (double t = kHairSearchStart * length; t <= kHairlineReach * length; t += 1.0) {
     const Vec2d p = base + t * up;
     if (!InsidePhoto(photo, p)) return false;
-    run = unlike_skin(p) ? run + 1 : 0;
+    run = unlike_skin(ColourAt(photo, p)) ? run + 1 : 0;
     if (run == kHairlineRun) {
       hairline = t - (kHairlineRun - 1);
       break;
@@ -85,8 +84,8 @@ bool SampleHairColumn(const Rgb8Image& photo, const Vec2d& base, const Vec2d& up
   }
   if (hairline < 0 || !InsidePhoto(photo, base + (hairline + kHairBand * length) * up)) return false;
   for (double t = hairline; t <= hairline + kHairBand * length; t += 1.0) {
-    const Vec2d p = base + t * up;
-    if (unlike_skin(p)) hair.Add(ColourAt(photo, p));
+    const Rgb c = ColourAt(photo, base + t * up);
+    if (unlike_skin(c)) hair.Add(c);
   }
   return true;
 }
@@ -111,7 +110,7 @@ IdentitySpec::PhotoAppearance MeasurePhotoAppearance(const Rgb8Image& photo, con
     found += SampleHairColumn(photo, (1 - a) * l[18] + a * l[25], up, length, out.skin, hair);
   }
   out.hair = Median(hair);
-  out.hair_seen = 2 * found >= columns && hair.size() > 0;
+  out.hair_seen = 2 * found >= columns;  // a found hairline adds its own run of pixels to `hair`
   return out;
 }
 
