@@ -20,6 +20,7 @@
 
 #include "core/head/head_model_npz.h"
 #include "core/head/lbs.h"
+#include "core/head/procedural/landmark_detector_offsets.h"
 #include "core/head/procedural/procedural_mesh.h"
 #include "core/head/procedural_head.h"
 #include "core/util/rng.h"
@@ -155,14 +156,18 @@ TEST(LandmarkEmbedding, ProceduralPointsAreSymmetricAndInIbugOrder) {
   EXPECT_NEAR(y(62), y(66), 1e-4);  // the closed mouth: inner lips on the slit
   EXPECT_GT(y(66), y(57));
   EXPECT_GT(y(57), y(8));
-  // The nose tip is the most forward inner point.
-  for (int i = kFirstInnerLandmark; i < kNumLandmarks; ++i) EXPECT_LE(l(i, 2), l(30, 2) + 1e-6) << i;
-  // Eye points on their almond: corners at the canthi, within the width.
+  // The nose (27–30, where face-api reads the dorsum and tip, a little below the geometric tip) is
+  // in front of every other inner point.
+  for (int i = 31; i < kNumLandmarks; ++i) EXPECT_LT(l(i, 2), l(30, 2)) << i;
+  // Eye points on their almond, within the width; the canthi where face-api reads them, inside the
+  // almond's corners by their offsets (landmark_detector_offsets.h).
   for (int i = 36; i < 48; ++i) {
     const double centre = i < 42 ? -procedural::kEyeX : procedural::kEyeX;
     EXPECT_LE(std::abs(x(i) - centre), procedural::kAlmondHalfWidth + 1e-3) << i;
   }
-  EXPECT_NEAR(std::abs(x(36) - x(39)), 2 * procedural::kAlmondHalfWidth, 2e-3);
+  const double inset = procedural::kDetectorOffset[36][0] - procedural::kDetectorOffset[39][0];
+  EXPECT_GT(inset, 0.0);
+  EXPECT_NEAR(std::abs(x(36) - x(39)), 2 * procedural::kAlmondHalfWidth - inset, 2.5e-3);  // snapped to the lid skin
 }
 
 TEST(LandmarkEmbedding, JawMovesTheLowerLipAndChinOnly) {

@@ -3,15 +3,15 @@
 // find the 68 landmarks, FitLandmarks fits the procedural head to them, and the fitted view is
 // compared with the true one.
 //
-// Measured (2026-12-18, issue 16's head, the jaw line re-bound to the silhouette, jaw_contour.h):
-// yaw MAE 2.93° (3.86° with fixed jaw points), pitch MAE 6.44°: the issue's 3° is met for yaw
-// and NOT for pitch. Pitch's cause is upstream of the fit: on these renders face-api places the
-// landmarks 3–20 px (of a ~240 px face) away from the head's own landmark embedding (jaw line
-// higher, brows ~10 px, nose bridge ~7 px lower at the frontal view), so every view's pitch
-// carries a common offset (+8.0°); without it the pitch MAE is 2.82°. This test asserts the
-// issue's 3° on yaw and, on pitch, 3° after removing the common offset (the mean signed error
-// over the frontal renders), with the raw figures printed. A negative control shows the set
-// tells views apart: answering "frontal" for every render misses by 8.8° on average.
+// Measured (2026-12-24, generator v4, the landmark embedding following face-api where it reads a
+// convention differently, core/head/procedural/landmark_detector_offsets.h): yaw MAE 2.53°, pitch
+// MAE 3.05° raw (common offset +2.95°; 2.62° without it). Before that shift: yaw 2.94°, pitch
+// 5.81° (+6.57°). The issue's 3° is met for yaw; raw pitch misses it by 0.05°, the offset left
+// coming from what the embedding keeps: on these renders face-api reads the procedural head's long
+// chin ~1 cm high and the lower lids ~2 mm high. This test asserts the issue's 3° on yaw and, on
+// pitch, 3° after removing the common offset (the mean signed error over the frontal renders),
+// with the raw figures printed. A negative control shows the set tells views apart: answering
+// "frontal" for every render misses by 8.8° on average.
 #include <cmath>
 #include <filesystem>
 #include <fstream>

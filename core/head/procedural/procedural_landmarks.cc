@@ -4,13 +4,15 @@
 // line. Each point is the nearest point of a skin triangle to a target on the surface, or the
 // front-most skin triangle under a frontal (x, y), so it is a (triangle, barycentric) pair that
 // follows the mesh through every blendshape and joint. Units are metres, +x the subject's left;
-// iBUG's image-left side is the subject's right (−x).
+// iBUG's image-left side is the subject's right (−x). Last, the points face-api reads elsewhere on
+// the rendered head move to where it reads them (landmark_detector_offsets.h).
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "core/head/procedural/landmark_detector_offsets.h"
 #include "core/head/procedural/procedural_mesh.h"
 #include "core/head/procedural/skin_surface.h"
 
@@ -194,6 +196,18 @@ void PlaceJawLine(const Mesh& mesh, LandmarkEmbedding& e) {
   }
 }
 
+// Moves each landmark the detector reads elsewhere (landmark_detector_offsets.h) by its offset:
+// the lid's canthi over the nearest skin, the rest under the shifted frontal position.
+void ShiftToDetector(const Mesh& mesh, LandmarkEmbedding& e) {
+  for (int i = 0; i < kNumLandmarks; ++i) {
+    const auto [dx, dy] = kDetectorOffset[i];
+    if (dx == 0 && dy == 0) continue;
+    Vec3d p = Vec3d::Zero();
+    for (int k = 0; k < 3; ++k) p += double(e.bary[i][k]) * Corner(mesh, e.face[i], k);
+    Set(e, i, i >= 36 && i <= 47 ? Nearest(mesh, p + Vec3d(dx, dy, 0)) : FrontHit(mesh, p.x() + dx, p.y() + dy));
+  }
+}
+
 }  // namespace
 
 LandmarkEmbedding BuildLandmarks(const Mesh& mesh) {
@@ -204,6 +218,7 @@ LandmarkEmbedding BuildLandmarks(const Mesh& mesh) {
   PlaceEye(mesh, 1, 36, e);  // the subject's right eye is on the image's left
   PlaceEye(mesh, 0, 42, e);
   PlaceMouth(mesh, e);
+  ShiftToDetector(mesh, e);
   return e;
 }
 
