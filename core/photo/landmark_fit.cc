@@ -93,7 +93,8 @@ absl::Status ValidateOptions(const HeadModel& head, const LandmarkFitOptions& o)
   for (auto [name, value] : {std::pair{"jaw_line_weight", o.jaw_line_weight}, {"shape_prior", o.shape_prior},
                              {"expr_prior", o.expr_prior}, {"jaw_prior", o.jaw_prior},
                              {"eyelid_prior", o.eyelid_prior}, {"focal_prior", o.focal_prior},
-                             {"temporal_weight", o.temporal_weight}}) {
+                             {"temporal_weight", o.temporal_weight},
+                             {"eyelid_observation_weight", o.eyelid_observation_weight}}) {
     if (!(value >= 0) || !std::isfinite(value)) {
       return absl::InvalidArgumentError(absl::StrFormat("fit: %s %g, must be finite and ≥ 0", name, value));
     }
@@ -145,6 +146,18 @@ double LandmarkWeight(const LandmarkFitOptions& o, int i) {
 struct Stage {
   bool rigid;                         // only R and t, on the inner points
   const Unknowns* previous = nullptr;  // tracking: β and f held, ψ/jaw/eyelids pulled toward these
+  std::array<double, 2> eyelids_observed = {kNoObservation, kNoObservation};
+};
+
+// weight·(e_k − observed): one eye's closure seen in the image (eye_aperture.h).
+struct EyelidObservation {
+  int k;
+  double observed, weight;
+  template <typename T>
+  bool operator()(const T* eyelids, T* r) const {
+    r[0] = (eyelids[k] - T(observed)) * T(weight);
+    return true;
+  }
 };
 
 int Solve(const LandmarkModel& model, const Frame& frame, const Landmarks68& points, double scale,
@@ -189,6 +202,12 @@ int Solve(const LandmarkModel& model, const Frame& frame, const Landmarks68& poi
     temporal(kExpr, static_cast<int>(x.expr.size()));
     temporal(kJaw, 3);
     temporal(kEyelids, 2);
+  }
+  for (int k = 0; k < 2; ++k) {
+    if (!std::isfinite(stage.eyelids_observed[k])) continue;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EyelidObservation, 1, 2>(
+                                 new EyelidObservation{k, stage.eyelids_observed[k], o.eyelid_observation_weight}),
+                             nullptr, blocks[kEyelids]);
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::DENSE_QR;
@@ -315,7 +334,8 @@ absl::StatusOr<LandmarkFit> FitLandmarks(const HeadModel& head, const Landmarks6
 }
 
 absl::StatusOr<LandmarkFit> FitLandmarksNext(const HeadModel& head, const Landmarks68& points,
-                                             const LandmarkFit& previous, const LandmarkFitOptions& o) {
+                                             const LandmarkFit& previous, const LandmarkFitOptions& o,
+                                             const std::array<double, 2>& eyelids_observed) {
   const int width = previous.camera.width, height = previous.camera.height;
   RETURN_IF_ERROR(ValidateInput(head, points, width, height, o));
   const LandmarkModel model(head, o.n_shape, o.n_expr);
@@ -323,7 +343,8 @@ absl::StatusOr<LandmarkFit> FitLandmarksNext(const HeadModel& head, const Landma
   const Unknowns prev = UnknownsOf(previous, frame, o);
   Unknowns x = prev;
   const double scale = Spread(points, kFirstInnerLandmark).second;
-  const int iterations = Solve(model, frame, points, scale, o, {.rigid = false, .previous = &prev}, x);
+  const int iterations =
+      Solve(model, frame, points, scale, o, {.rigid = false, .previous = &prev, .eyelids_observed = eyelids_observed}, x);
   LandmarkFit fit = ResultOf(model, frame, points, width, height, o, x);
   fit.iterations = iterations;
   return fit;

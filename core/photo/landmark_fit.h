@@ -28,6 +28,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "absl/status/statusor.h"
 #include "core/face/face_analysis.h"
@@ -57,7 +58,10 @@ struct LandmarkFitOptions {
   int max_iterations = 100;
   int contour_rounds = 2;  // jaw-line re-bindings to the fitted silhouette (jaw_contour.h), each re-solved
   double temporal_weight = 0.1;  // FitLandmarksNext: pull of ψ, jaw, eyelids toward the previous frame
+  double eyelid_observation_weight = 1.0;  // FitLandmarksNext: pull of each eyelid toward its observed closure
 };
+
+inline constexpr double kNoObservation = std::numeric_limits<double>::quiet_NaN();
 
 struct LandmarkFit {
   FlameParams params;      // shape [n_shape], expr [n_expr], jaw_pose, eyelids; the rest zero
@@ -78,7 +82,12 @@ absl::StatusOr<LandmarkFit> FitLandmarks(const HeadModel& head, const Landmarks6
 // Tracking (the same solver on a sequence): the next frame of the same person and camera, started
 // at `previous` (a fit of the frame before, same options), β and focal held at previous's, and
 // temporal smoothing priors temporal_weight·(x − x_previous) on ψ, jaw and eyelids; one stage.
+// An eyelid closure seen in the image (`eyelids_observed`, [left, right], NaN: none; PhotoTracker
+// reads them with MeasureEyeAperture) adds eyelid_observation_weight·(e_k − observed_k): on a
+// blink face-api's eye points stay nearly open, so without it the lids follow little of it.
 absl::StatusOr<LandmarkFit> FitLandmarksNext(const HeadModel& head, const Landmarks68& points,
-                                             const LandmarkFit& previous, const LandmarkFitOptions& options = {});
+                                             const LandmarkFit& previous, const LandmarkFitOptions& options = {},
+                                             const std::array<double, 2>& eyelids_observed = {kNoObservation,
+                                                                                              kNoObservation});
 
 }  // namespace gaia

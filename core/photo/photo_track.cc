@@ -1,6 +1,7 @@
 #include "core/photo/photo_track.h"
 
 #include "core/head/lbs.h"
+#include "core/photo/eye_aperture.h"
 #include "core/photo/photo_fit.h"
 #include "core/render/camera.h"
 #include "core/util/status_macros.h"
@@ -22,10 +23,17 @@ absl::StatusOr<LandmarkFit> PhotoTracker::Next(std::span<const uint8_t> bytes, c
     root_joint_ = RootJoint(head_, shape_);
     first_translation_ = photo.fit.camera.translation();
     previous_ = std::move(photo.fit);
+    open_aperture_ = MeasureEyeAperture(photo.image, photo.face.landmarks);
     return *previous_;
   }
   ASSIGN_OR_RETURN(const PhotoFit photo, FindPhotoFace(models_, bytes, field));
-  absl::StatusOr<LandmarkFit> fit = FitLandmarksNext(head_, photo.face.landmarks, *previous_, options_);
+  const std::array<double, 2> aperture = MeasureEyeAperture(photo.image, photo.face.landmarks);
+  std::array<double, 2> closure;
+  for (int k = 0; k < 2; ++k) {
+    if (!(open_aperture_[k] >= aperture[k])) open_aperture_[k] = aperture[k];  // NaN so far, or wider
+    closure[k] = EyelidClosureObserved(aperture[k], open_aperture_[k]);
+  }
+  absl::StatusOr<LandmarkFit> fit = FitLandmarksNext(head_, photo.face.landmarks, *previous_, options_, closure);
   if (!fit.ok()) return absl::Status(fit.status().code(), field + ": " + std::string(fit.status().message()));
   previous_ = *fit;
   return fit;

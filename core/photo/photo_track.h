@@ -3,7 +3,10 @@
 // PhotoTracker: the landmark fit on a sequence of images of one person and one camera (issue 17's
 // tracking, `gaia-client track`). The first image with a usable face is fitted as a photo
 // (FitPhoto: β, focal and the rest); each later one starts at the frame before (FitLandmarksNext:
-// β and focal held, temporal smoothing of ψ, jaw and eyelids). An image FitPhoto rejects (no face,
+// β and focal held, temporal smoothing of ψ, jaw and eyelids), with each eyelid pulled toward the
+// closure its pixels show (eye_aperture.h: EyelidClosureObserved of the frame's aperture against
+// the widest the track has seen of that eye, so a track should start with open eyes; until an eye
+// is read, it has no observation). An image FitPhoto rejects (no face,
 // a face under kMinFaceSidePx, not an image) leaves the tracker as it was.
 //
 // ReplayFrame(fit) is the FLAME frame that replays a fit in front of the frontal camera (the orbit
@@ -25,6 +28,7 @@
 //   if (fit.ok()) track.frames.push_back(tracker.ReplayFrame(*fit));
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -62,6 +66,7 @@ class PhotoTracker {
   std::vector<float> shape_;          // β of the first fit
   Vec3d first_translation_ = Vec3d::Zero();  // t₀
   Vec3d root_joint_ = Vec3d::Zero();  // J₀ of β
+  std::array<double, 2> open_aperture_{};  // the widest MeasureEyeAperture so far, per eye (NaN: none read)
 };
 
 // The FLAME frame that replays `fit` (above): rotation R_k, translation T_k for the root joint

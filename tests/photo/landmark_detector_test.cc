@@ -15,6 +15,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/face/face_analysis.h"
+#include "core/head/landmark_embedding.h"
 #include "core/head/procedural/landmark_detector_offsets.h"
 #include "core/io/file_bytes.h"
 #include "core/io/image_decode.h"

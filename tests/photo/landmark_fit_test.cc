@@ -224,6 +224,27 @@ TEST(FitLandmarksNext, FollowsASequenceWithShapeAndFocalHeld) {
   }
 }
 
+// An observed eyelid closure (eye_aperture.h) outweighs lid points that stay open, as face-api's
+// do on a blink: exact projections of an open-eyed head, observed closures 0.8 (left) and none
+// (right). The left lid follows the observation; the right one stays with its landmarks.
+TEST(FitLandmarksNext, ObservedEyelidClosureOutweighsOpenLidPoints) {
+  LandmarkFitOptions o;
+  o.contour_rounds = 0;
+  const Camera camera = OrbitCamera({.radius = 2.7, .target = Vec3d(0, 0.02, 0)}, 512, 512);
+  const Landmarks68 points = ProjectedLandmarks(FlameParams{}, camera);
+  const LandmarkFit first = FitLandmarks(ProceduralHead(), points, 512, 512, o).value();
+  const LandmarkFit next = FitLandmarksNext(ProceduralHead(), points, first, o, {0.8, kNoObservation}).value();
+  const LandmarkFit unobserved = FitLandmarksNext(ProceduralHead(), points, first, o).value();
+  std::printf("eyelids observed [0.8, none]: fitted %.3f %.3f (unobserved %.3f %.3f)\n", next.params.eyelids[0],
+              next.params.eyelids[1], unobserved.params.eyelids[0], unobserved.params.eyelids[1]);
+  EXPECT_NEAR(next.params.eyelids[0], 0.8, 0.1);
+  EXPECT_NEAR(next.params.eyelids[1], unobserved.params.eyelids[1], 0.05);
+  EXPECT_LT(std::abs(unobserved.params.eyelids[0]), 0.1);
+  o.eyelid_observation_weight = -1;
+  EXPECT_EQ(FitLandmarksNext(ProceduralHead(), points, first, o, {0.8, 0.8}).status().message(),
+            "fit: eyelid_observation_weight -1, must be finite and ≥ 0");
+}
+
 TEST(FitLandmarks, RejectsBadInput) {
   const HeadModel& head = ProceduralHead();
   Landmarks68 points = ProjectedLandmarks(FlameParams{}, OrbitCamera({}, 256, 256));

@@ -1,12 +1,19 @@
 // Tracking on a rendered sequence (issue 17's target: the track vs the commanded jaw and eyelids,
 // Pearson r ≥ 0.9): `gaia-tool render-set` renders one identity opening and closing the jaw, then
-// closing and opening the eyes; face-api's landmarks of each frame are fitted with FitLandmarks
-// (first frame) and FitLandmarksNext (the rest, temporal smoothing), and the fitted jaw opening
-// and mean eyelid closure are correlated with the commanded ones. Measured: jaw r 0.998 (target
-// met); eyelids r −0.62, −0.77 on generator v3 (not met: face-api hardly sees the rendered lids close, see below).
+// closing and opening the eyes; PhotoTracker (what `gaia-client track` runs) fits each frame:
+// face-api's landmarks with FitLandmarks (first frame) and FitLandmarksNext (the rest, temporal
+// smoothing), each eyelid pulled toward the closure its pixels show (eye_aperture.h). The fitted
+// jaw opening and mean eyelid closure are correlated with the commanded ones.
+//
+// Measured (2026-12-24, seed 100): jaw r 0.993, eyelids r 0.988, the aperture against the
+// commanded closure over the blink 0.999. Without the aperture the eyelids' r was −0.70 (−0.77 on
+// generator v3): face-api's eye opening shrinks by only 5 % at 0.9 closure, and the fit explained
+// that little with ψ. The same sequence on other identities: seeds 110, 112, 113 eyelids r 0.921,
+// 0.890, 0.992 (112's open eyes are narrow: its aperture follows the closure with r 0.79).
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -15,7 +22,10 @@
 #include "core/head/procedural_head.h"
 #include "core/io/file_bytes.h"
 #include "core/io/image_decode.h"
+#include "core/photo/eye_aperture.h"
 #include "core/photo/landmark_fit.h"
+#include "core/photo/photo_fit.h"
+#include "core/photo/photo_track.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "tests/correlation.h"
@@ -45,38 +55,35 @@ TEST(LandmarkTrackRender, FollowsTheCommandedJawAndEyelids) {
   ASSERT_EQ(tool.exit_code, 0) << tool.output;
 
   const FaceModels models = LoadFaceModels(kDefaultFaceModelsDir, {.threads = 1}).value();
-  std::vector<double> jaw_fit, lid_fit;
-  LandmarkFit previous;
-  const LandmarkFitOptions o;
+  PhotoTracker tracker(models, ProceduralHead());
+  std::vector<double> jaw_fit, lid_fit, aperture;
   std::vector<double> open_detected, open_fitted;  // right eye's opening |p37 − p41|, both sides
   for (int f = 0; f < kFrames; ++f) {
-    const std::string bytes = ReadFileBytes((dir / "out" / absl::StrCat("f", f, ".png")).string(), "frame").value();
-    const Rgb8Image image = DecodeImage({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}).value();
-    const std::vector<FaceAnalysis> faces = AnalyzeFace(models, image).value();
-    const FaceAnalysis* face = LargestFace(faces);
-    ASSERT_NE(face, nullptr) << "frame " << f;
-    const absl::StatusOr<LandmarkFit> fit =
-        f == 0 ? FitLandmarks(ProceduralHead(), face->landmarks, image.width, image.height, o)
-               : FitLandmarksNext(ProceduralHead(), face->landmarks, previous, o);
+    const std::string name = absl::StrCat("f", f, ".png");
+    const std::string bytes = ReadFileBytes((dir / "out" / name).string(), "frame").value();
+    const std::span<const uint8_t> span(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+    const absl::StatusOr<LandmarkFit> fit = tracker.Next(span, name);
     ASSERT_TRUE(fit.ok()) << fit.status();
-    previous = *fit;
-    open_detected.push_back((face->landmarks[37] - face->landmarks[41]).norm());
+    const PhotoFit photo = FindPhotoFace(models, span).value();
+    const std::array<double, 2> a = MeasureEyeAperture(photo.image, photo.face.landmarks);
+    aperture.push_back(0.5 * (a[0] + a[1]));
+    open_detected.push_back((photo.face.landmarks[37] - photo.face.landmarks[41]).norm());
     open_fitted.push_back((fit->fitted[37] - fit->fitted[41]).norm());
     jaw_fit.push_back(fit->params.jaw_pose[0]);
     lid_fit.push_back(0.5 * (fit->params.eyelids[0] + fit->params.eyelids[1]));
-    std::printf("frame %2d jaw %.3f (cmd %.3f) eyelids %.3f (cmd %.3f) eye opening %.2f px (detected %.2f)\n", f,
-                jaw_fit.back(), jaw_cmd[f], lid_fit.back(), lid_cmd[f], open_fitted.back(), open_detected.back());
+    std::printf("frame %2d jaw %.3f (cmd %.3f) eyelids %.3f (cmd %.3f) aperture %.3f; eye opening %.2f px (detected %.2f)\n",
+                f, jaw_fit.back(), jaw_cmd[f], lid_fit.back(), lid_cmd[f], aperture.back(), open_fitted.back(),
+                open_detected.back());
   }
   const double r_jaw = Pearson(jaw_fit, jaw_cmd), r_lid = Pearson(lid_fit, lid_cmd);
-  const std::vector<double> eyes_detected(open_detected.begin() + 12, open_detected.end());
-  const std::vector<double> eyes_fitted(open_fitted.begin() + 12, open_fitted.end());
-  const double r_opening = Pearson(eyes_fitted, eyes_detected);
-  std::printf("Pearson r: jaw %.3f, eyelids %.3f; fitted vs detected eye opening %.3f\n", r_jaw, r_lid, r_opening);
+  const std::vector<double> lids(lid_cmd.begin() + 12, lid_cmd.end());
+  std::vector<double> closing(aperture.begin() + 12, aperture.end());
+  for (double& a : closing) a = -a;
+  const double r_aperture = Pearson(closing, lids);
+  std::printf("Pearson r: jaw %.3f, eyelids %.3f; aperture vs closure over the blink %.3f\n", r_jaw, r_lid, r_aperture);
   EXPECT_GE(r_jaw, 0.9);  // measured 0.998
-  // The eyelid target is NOT met (measured r = −0.62; −0.77 on generator v3, 2026-12-18): on these renders face-api's eye opening
-  // shrinks by only 5 % (10.6 → 10.1 px) at 0.9 closure, so there is almost nothing to track. What
-  // the fit controls is that it follows the detector's eyes (measured 0.85 over the blink).
-  EXPECT_GE(r_opening, 0.7);
+  EXPECT_GE(r_lid, 0.9);
+  EXPECT_GE(r_aperture, 0.9);
 }
 
 }  // namespace

@@ -1,0 +1,44 @@
+// File: eye_aperture.h
+//
+// MeasureEyeAperture: how far open each eye looks, read from the image's pixels, for tracking the
+// blinks face-api's 68 points hardly follow (on a rendered blink to 0.9 closure its eye points
+// close by 5 %: the net's prior keeps them open).
+//
+// For each eye (iBUG 42–47 the subject's left, 36–41 the right, FlameParams::eyelids' order), with
+// w the corner distance (42–45, 36–39), x̂ along the corners, ŷ normal to them and down the image,
+// and c the mean of the four lid points: along three columns c + u·w·x̂ (u = −0.08, 0, 0.08: across
+// the iris and pupil), from c − 0.3 w·ŷ to c + 0.35 w·ŷ one pixel at a time, a pixel is dark where
+// its luminance is below kApertureDarkShare of the skin's (the median luminance of the cheek under
+// the eye: 0.45 … 0.6 w below c, 0.6 w wide). A column's aperture is the span from its first dark
+// pixel to its last (the upper lid's lash line to the lower lid's margin); the eye's is the median
+// of the three, in units of w. On the procedural renders an open eye reads 0.3–0.5 and a closed
+// one keeps its lash line and the lid's margin shadow, 0.25–0.6 of its open aperture.
+//
+//   std::array<double, 2> a = MeasureEyeAperture(photo.image, photo.face.landmarks);  // NaN: unread
+//
+// PhotoTracker turns apertures into eyelid closures against the largest aperture the track has
+// seen (EyelidClosureObserved).
+#pragma once
+
+#include <array>
+
+#include "core/face/face_analysis.h"
+#include "core/io/image_decode.h"
+
+namespace gaia {
+
+inline constexpr double kApertureDarkShare = 0.5;
+// What a closed eye still shows of its open aperture (the lash line and the lid's margin shadow):
+// the median over five identities' renders (seeds 100, 110–113: 0.25, 0.58, 0.34, 0.59, 0.30).
+inline constexpr double kClosedApertureShare = 0.35;
+
+// [left, right] apertures in units of the eye's width; NaN for an eye whose columns or cheek leave
+// the image or find no dark pixel, or whose corners are not finite, closer than 1 px or further
+// apart than the image's width + height.
+std::array<double, 2> MeasureEyeAperture(const Rgb8Image& image, const Landmarks68& landmarks);
+
+// Eyelid closure in [0, 1] seen from an aperture and the open aperture of the same eye:
+// (1 − a / a_open) / (1 − kClosedApertureShare), clamped; NaN where either is NaN or a_open ≤ 0.
+double EyelidClosureObserved(double aperture, double open_aperture);
+
+}  // namespace gaia
