@@ -1,8 +1,8 @@
 #include "server/http/web_modules.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+
+#include "core/io/file_bytes.h"
 
 namespace gaia {
 namespace {
@@ -21,14 +21,12 @@ absl::StatusOr<WebModules> LoadWebModules(const std::string& dir) {
   WebModules modules;
   for (const std::string_view name : kModuleFiles) {
     const std::filesystem::path file = std::filesystem::path(dir) / name;
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream bytes;
-    if (in) bytes << in.rdbuf();
-    if (!in || bytes.str().empty()) {
+    absl::StatusOr<std::string> bytes = ReadFileBytes(file.string(), "--web-modules");
+    if (!bytes.ok() || bytes->empty()) {
       return absl::NotFoundError("--web-modules: " + file.string() +
                                  " is missing or empty (deploy/fetch-web-modules.sh installs it)");
     }
-    modules.files.emplace("/modules/" + std::string(name), bytes.str());
+    modules.files.emplace("/modules/" + std::string(name), *std::move(bytes));
   }
   return modules;
 }
