@@ -103,4 +103,13 @@ double EyelidClosureObserved(double aperture, double open_aperture) {
   return Clamp((1 - aperture / open_aperture) / (1 - kClosedApertureShare), 0.0, 1.0);
 }
 
+std::array<double, 2> EyelidClosuresObserved(const std::array<double, 2>& aperture, std::array<double, 2>& open_aperture) {
+  std::array<double, 2> closure;
+  for (int k = 0; k < 2; ++k) {
+    if (std::isnan(open_aperture[k]) || aperture[k] > open_aperture[k]) open_aperture[k] = aperture[k];
+    closure[k] = EyelidClosureObserved(aperture[k], open_aperture[k]);
+  }
+  return closure;
+}
+
 }  // namespace gaia

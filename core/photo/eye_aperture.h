@@ -41,4 +41,8 @@ std::array<double, 2> MeasureEyeAperture(const Rgb8Image& image, const Landmarks
 // (1 − a / a_open) / (1 − kClosedApertureShare), clamped; NaN where either is NaN or a_open ≤ 0.
 double EyelidClosureObserved(double aperture, double open_aperture);
 
+// Each eye's EyelidClosureObserved against the widest aperture read so far, `open_aperture`,
+// which a wider reading first widens (a NaN one, unread, leaves it as it was).
+std::array<double, 2> EyelidClosuresObserved(const std::array<double, 2>& aperture, std::array<double, 2>& open_aperture);
+
 }  // namespace gaia

@@ -28,11 +28,7 @@ absl::StatusOr<LandmarkFit> PhotoTracker::Next(std::span<const uint8_t> bytes, c
   }
   ASSIGN_OR_RETURN(const PhotoFit photo, FindPhotoFace(models_, bytes, field));
   const std::array<double, 2> aperture = MeasureEyeAperture(photo.image, photo.face.landmarks);
-  std::array<double, 2> closure;
-  for (int k = 0; k < 2; ++k) {
-    if (!(open_aperture_[k] >= aperture[k])) open_aperture_[k] = aperture[k];  // NaN so far, or wider
-    closure[k] = EyelidClosureObserved(aperture[k], open_aperture_[k]);
-  }
+  const std::array<double, 2> closure = EyelidClosuresObserved(aperture, open_aperture_);
   absl::StatusOr<LandmarkFit> fit = FitLandmarksNext(head_, photo.face.landmarks, *previous_, options_, closure);
   if (!fit.ok()) return absl::Status(fit.status().code(), field + ": " + std::string(fit.status().message()));
   previous_ = *fit;

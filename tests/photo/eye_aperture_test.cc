@@ -88,6 +88,26 @@ TEST(EyeAperture, ClosureFromTheOpenAperture) {
   EXPECT_TRUE(std::isnan(EyelidClosureObserved(0.3, 0.0)));
 }
 
+// The widest aperture so far: widened by a wider reading, kept through an unread (NaN) one.
+TEST(EyeAperture, TrackKeepsTheWidestApertureThroughUnreadFrames) {
+  const double kNaN = std::nan("");
+  std::array<double, 2> open = {kNaN, kNaN};
+  std::array<double, 2> c = EyelidClosuresObserved({0.4, kNaN}, open);
+  EXPECT_EQ(open[0], 0.4);
+  EXPECT_TRUE(std::isnan(open[1]));
+  EXPECT_EQ(c[0], 0.0);
+  EXPECT_TRUE(std::isnan(c[1]));
+  c = EyelidClosuresObserved({kNaN, 0.3}, open);  // the left eye unread: its open aperture stays
+  EXPECT_EQ(open[0], 0.4);
+  EXPECT_EQ(open[1], 0.3);
+  EXPECT_TRUE(std::isnan(c[0]));
+  c = EyelidClosuresObserved({0.2, 0.5}, open);
+  EXPECT_EQ(open[0], 0.4);
+  EXPECT_EQ(open[1], 0.5);
+  EXPECT_NEAR(c[0], 0.5 / (1 - kClosedApertureShare), 1e-12);
+  EXPECT_EQ(c[1], 0.0);
+}
+
 // Renders of four identities closing both eyes (seeds the tracking test does not use): on
 // average over them the aperture shrinks with every step, and each identity's closed eye reads
 // well below its open one. Measured (2026-12-24): closed / open 0.58, 0.34, 0.59, 0.30; seed 112,
