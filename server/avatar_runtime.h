@@ -27,8 +27,10 @@ namespace gaia {
 
 // 2: issue 16 (drawn shape, new head); 3: wider draws, facial hair, Fitzpatrick skin, open smile;
 // 4: a photo identity's hair colour read just above its hairline (MeasurePhotoAppearance), and
-// hair over its forehead where the photo shows some (WithPhotoAppearance).
-inline constexpr int kProceduralGeneratorVersion = 4;
+// hair over its forehead where the photo shows some (WithPhotoAppearance); 5: skin's white
+// specular sheen, teeth that no longer show through the chin, lips that no drawn shape crosses
+// or parts, eyeballs that no drawn shape pushes through the shut lids.
+inline constexpr int kProceduralGeneratorVersion = 5;
 inline constexpr int kNeuralGeneratorVersion = 1;
 
 class AvatarRuntime {

@@ -75,8 +75,9 @@ void WriteRaw(const PaintedGaussian& paint, const TexelSample& texel, const Vec2
   const Vec3f& n = texel.normal;
   const float light = 1.0f + paint.shading * (BakedLight(n) * texel.occlusion - 1.0f);
   const Vec3f lit = paint.albedo * light;
-  // SH band 1 adds −h·(d·n): brighter where the surface faces the camera (d = view direction).
-  const Vec3f h = paint.sheen * lit;
+  // SH band 1 adds −h·(d·n): brighter where the surface faces the camera (d = view direction);
+  // the albedo's sheen plus the surface's white reflection of the same light.
+  const Vec3f h = paint.sheen * lit + Vec3f::Constant(paint.specular * light);
   const Vec3f dc = lit - 0.6f * h;
   for (int c = 0; c < 3; ++c) {
     raw[kAttrColor + c] = InverseColorDc(dc[c], k);

@@ -12,6 +12,7 @@
 #include "core/head/head_model_npz.h"
 #include "core/head/lbs.h"
 #include "gtest/gtest.h"
+#include "tests/ray_triangle.h"
 
 namespace gaia {
 namespace GAIA_TEST_FILE {
@@ -42,19 +43,10 @@ std::optional<std::pair<double, int>> CastRay(const Points3f& vertices, const Fa
                                               const Vec3d& origin, const Vec3d& dir) {
   std::optional<std::pair<double, int>> best;
   for (int f = 0; f < faces.rows(); ++f) {
-    const Vec3d a = vertices.row(faces(f, 0)).cast<double>(), b = vertices.row(faces(f, 1)).cast<double>();
-    const Vec3d c = vertices.row(faces(f, 2)).cast<double>();
-    const Vec3d e1 = b - a, e2 = c - a, h = dir.cross(e2);
-    const double det = e1.dot(h);
-    if (std::abs(det) < 1e-14) continue;
-    const Vec3d s = origin - a;
-    const double u = s.dot(h) / det;
-    if (u < 0 || u > 1) continue;
-    const Vec3d q = s.cross(e1);
-    const double v = dir.dot(q) / det;
-    if (v < 0 || u + v > 1) continue;
-    const double t = e2.dot(q) / det;
-    if (t > 1e-9 && (!best || t < best->first)) best = std::pair{t, f};
+    const std::optional<double> t =
+        RayTriangle(vertices.row(faces(f, 0)).transpose().cast<double>(), vertices.row(faces(f, 1)).transpose().cast<double>(),
+                    vertices.row(faces(f, 2)).transpose().cast<double>(), origin, dir);
+    if (t && (!best || *t < best->first)) best = std::pair{*t, f};
   }
   return best;
 }
@@ -284,6 +276,33 @@ TEST(ProceduralHead, ShapeComponentsChangeTheIdentity) {
     const Vec3f c0 = (Head().j_regressor.row(kLeftEyeJoint) * Head().v_template).transpose();
     EXPECT_NEAR((out.vertices.row(v).transpose() - c).norm(),
                 (Head().v_template.row(v).transpose() - c0).norm(), 1e-6f);
+  }
+}
+
+TEST(ProceduralHead, NoShapePartsOrCrossesTheLipsAtRest) {
+  // The mouth slit is a row of duplicated vertices (the upper lip's edge and the lower lip's):
+  // every shape component moves both copies alike, so a drawn face keeps its lips closed (a
+  // shape that crossed them would hide the teeth of every smile; one that parted them would
+  // leave the mouth ajar at rest). Expressions may part them.
+  const HeadModel& h = Head();
+  std::vector<int> row;  // the face's skin between the nose and the chin
+  for (int v : Mask("face")) {
+    if (h.v_template(v, 1) < -0.02f && h.v_template(v, 1) > -0.05f) row.push_back(v);
+  }
+  std::vector<std::pair<int, int>> slit;
+  for (size_t a = 0; a < row.size(); ++a) {
+    for (size_t b = a + 1; b < row.size(); ++b) {
+      if ((h.v_template.row(row[a]) - h.v_template.row(row[b])).norm() == 0.0f) slit.push_back({row[a], row[b]});
+    }
+  }
+  ASSERT_GE(slit.size(), 15u);
+  for (int k = 0; k < h.n_shape; ++k) {
+    for (auto [u, l] : slit) {
+      const Vec3f du = h.shapedirs.row(k).segment(3 * u, 3).transpose();
+      const Vec3f dl = h.shapedirs.row(k).segment(3 * l, 3).transpose();
+      ASSERT_EQ((du - dl).norm(), 0.0f) << "shape " << k << " separates slit vertices " << u << " and " << l
+                                        << " by " << 1000 * (du - dl).norm() << " mm per unit";
+    }
   }
 }
 

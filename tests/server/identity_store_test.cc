@@ -43,15 +43,15 @@ TEST(IdentityId, IsPinned) {
   // SHA-256 of the fingerprint, "\n" and the canonical spec (the literal is Python's hashlib's).
   EXPECT_EQ(IdentityId(std::string(64, 'a'), spec), "0a5e18b0c57ca8036d38d74ff9a6e9876be3cc697184c13f842e3e22874277a6");
   // What a release gaia-server answers CreateIdentity{seed: 3, shape: [0.5, -0.25]} with, for the
-  // embedded procedural head (generator version 4) at the default --uv-resolution 256.
+  // embedded procedural head (generator version 5) at the default --uv-resolution 256.
   // The head's floats depend on FMA contraction, which gcc does at the release -O3 and not at
   // the sanitizer builds' -O1: those
-  // compute other bits (fingerprint 79e381e9…, as -O3 -ffp-contract=off does), so every id
+  // compute other bits (another fingerprint, as -O3 -ffp-contract=off does), so every id
   // differs there, and the pin holds for release (NDEBUG) builds.
   const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
 #ifdef NDEBUG
-  EXPECT_EQ(fp, "ac9a8f4d7b80ce1f856a37fe5f49f87b6d44cd3311f2a682d4876ee9b6cca268");
-  EXPECT_EQ(IdentityId(fp, spec), "f0aaeae8f74be23ee5da0f944d5758906bad56b4fec5c2e1b6906220c0019cd8");
+  EXPECT_EQ(fp, "48423e3b2546b16dcade58d8a12360aea6a6c5eb97f2da15494b25296fefb6bc");
+  EXPECT_EQ(IdentityId(fp, spec), "d6a08ddbfdf413bac064032bcc6556d05015d8cfe3644e218abaebef4bc8bf17");
 #endif
 }
 

@@ -111,6 +111,10 @@ PaintedGaussian AppearancePainter::PaintSurface(const TexelSample& texel, const 
   albedo *= 1.0f - 0.25f * under_jaw;
   out.albedo = albedo;
   out.sheen = 0.22f;
+  // Skin reflects ~3-5 % of the light at its surface whatever its melanin (a white highlight,
+  // strongest on the oily T-zone: forehead and nose; the lips are wet). Dark skin shows it most.
+  const float t_zone = std::max(Blob(q.x() - nose.x(), q.y() - nose.y() - 0.2f, 0.08f), Blob(q.x(), q.y() - 0.95f, 0.35f));
+  out.specular = front * (0.045f + 0.045f * t_zone + 0.05f * lips) * (texel.part == TexelPart::kEar ? 0.5f : 1.0f);
   return out;
 }
 
@@ -149,6 +153,7 @@ void AppearancePainter::PaintBrows(const TexelSample& texel, const Vec3f& q, Pai
   const float strands = noise_.At(Vec3f(p.x() * 300.0f, p.y() * 1400.0f, p.z() * 1400.0f));
   density *= Clamp(0.7f + 0.5f * strands, 0.0f, 1.0f);
   out.albedo = Lerp(out.albedo, traits_.brow * (0.85f + 0.3f * strands), 0.9f * density);
+  out.specular *= 1.0f - density;
   // Hairs run outward along the brow, rising at the inner end.
   const float side = q.x() > 0 ? 1.0f : -1.0f;
   const Vec3f direction = TangentPart(Vec3f(side, 0.25f * (1.0f - t), 0.0f), texel.normal);
@@ -194,6 +199,7 @@ void AppearancePainter::PaintBeard(const TexelSample& texel, const Vec3f& q, Pai
   const float strands = noise_.At(Vec3f(p.x() * 900.0f, p.y() * 250.0f, p.z() * 900.0f));
   coverage *= Clamp(0.8f + 0.4f * strands, 0.0f, 1.0f);
   out.albedo = Lerp(out.albedo, traits_.hair * (0.75f + 0.4f * strands), 0.95f * coverage);
+  out.specular *= 1.0f - coverage;
   // Hairs hang down and a little forward; the grown hair stands off the skin.
   const Vec3f down = TangentPart(Vec3f(0.0f, -1.0f, 0.25f), texel.normal);
   out.offset += texel.normal * (traits_.beard_length * coverage) + down * (0.15f * traits_.beard_length * coverage);
@@ -241,6 +247,7 @@ void AppearancePainter::PaintHair(const TexelSample& texel, const Vec3f& q, Pain
   Vec3f hair = traits_.hair * (0.72f + 0.38f * strands) * (1.0f + 0.18f * sun);
   const bool buzz = traits_.hair_style == HairStyle::kBuzz;
   out.albedo = Lerp(out.albedo, hair, coverage * (buzz ? 0.7f : 0.97f));
+  out.specular *= 1.0f - coverage;
   const float thickness = traits_.hair_volume * SmoothStep(line, line + 0.5f, q.y()) *
                           (0.2f + 0.8f * SmoothStep(0.0f, 1.3f, q.y()));
   out.offset = texel.normal * thickness + flow * (0.2f * thickness);
@@ -275,7 +282,8 @@ PaintedGaussian AppearancePainter::PaintEyeball(const TexelSample& texel, int ey
   colour = Lerp(colour, Vec3f::Constant(0.97f), 1.0f - SmoothStep(0.05f, 0.09f, std::acos(Clamp(d.dot(catchlight), -1.0f, 1.0f))));
   colour *= 1.0f - 0.3f * SmoothStep(0.2f, 0.75f, d.y());  // the upper lid's shadow
   out.albedo = colour;
-  out.scale_factor = Vec3f(1.3f, 1.3f, 0.3f);
+  // Thin along the normal: a closed lid lies less than a millimetre in front of the cornea.
+  out.scale_factor = Vec3f(1.3f, 1.3f, 0.1f);
   // The back of the eyeball is never seen; its sparse texels would grow into splats that poke
   // out beside the lids in turned views.
   out.max_scale = 0.03f * anchors_.unit;
@@ -298,7 +306,11 @@ PaintedGaussian AppearancePainter::PaintTeeth(const TexelSample& texel, const Ve
   const float gum = SmoothStep(0.1f, 0.14f, std::abs(q.y() - mouth.y()));
   out.albedo = Lerp(colour, Vec3f(0.72f, 0.38f, 0.4f), gum);
   out.scale_factor = Vec3f(1.3f, 1.3f, 0.3f);
+  // The teeth's texels are coarse: uncapped, a Gaussian of the box's bottom face reaches past
+  // its front and shows through the lips or chin.
+  out.max_scale = 0.03f * anchors_.unit;
   out.sheen = 0.2f;
+  out.specular = 0.06f;
   out.shading = 0.9f;
   return out;
 }

@@ -3,7 +3,8 @@
 // AppearancePainter: what the procedural identity looks like at one texel — albedo, opacity,
 // Gaussian size and orientation in the surface frame, a canonical position offset (hair
 // volume), and how much baked shading it takes. Features: skin tone with low-frequency
-// variation, redness on cheeks, nose and ears, pores, freckles, beard shadow, grown facial hair
+// variation and the skin's own white specular sheen (strongest on the T-zone and the wet lips),
+// redness on cheeks, nose and ears, pores, freckles, beard shadow, grown facial hair
 // (moustache, goatee, full beard: hair Gaussians standing off the skin), lips with a darker
 // seam, eyebrows and lash lines, hair (colour, style, hairline, coverage, strands, volume through
 // offsets and elongated Gaussians along the hair flow), eyeballs (sclera, iris with radial
@@ -27,7 +28,8 @@ struct PaintedGaussian {
   Vec3f first_axis = Vec3f::Zero();      // unit tangent for the first scale axis; zero = the u tangent
   Vec3f offset = Vec3f::Zero();          // canonical position offset, model units
   float max_scale = 1.0f;                // cap on each scale, model units
-  float sheen = 0.22f;                   // strength of the view-facing (SH band 1) term
+  float sheen = 0.22f;                   // strength of the view-facing (SH band 1) term, × albedo
+  float specular = 0.0f;                 // white view-facing term: the surface's own reflection
   float shading = 1.0f;                  // how much of the baked light it takes (0 = unlit)
 };
 

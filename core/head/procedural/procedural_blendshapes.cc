@@ -60,11 +60,14 @@ void WriteSmoothField(const SmoothField& f, const CosineTable& cosines,
   }
 }
 
-// Where a vertex samples the shape field: rigid parts use one anchor for the whole part.
+// Where a vertex samples the shape field: rigid parts use one anchor for the whole part. An
+// eyeball samples it at its corneal apex, beside the lids that cover it: a field that scales
+// depth (head_length) moves the front of the face further than the eyes' centres, and an
+// eyeball moved by its centre would push its cornea through the shut lids.
 Vec3d ShapeAnchor(const Mesh& mesh, const VertexInfo& v) {
   switch (v.part) {
-    case Part::kLeftEyeball: return mesh.eye_centre[0];
-    case Part::kRightEyeball: return mesh.eye_centre[1];
+    case Part::kLeftEyeball: return mesh.eye_centre[0] + Vec3d(0, 0, kEyeballRadius);
+    case Part::kRightEyeball: return mesh.eye_centre[1] + Vec3d(0, 0, kEyeballRadius);
     case Part::kLeftEar: return mesh.ear_anchor[0];
     case Part::kRightEar: return mesh.ear_anchor[1];
     case Part::kUpperTeeth: return mesh.upper_teeth_front;

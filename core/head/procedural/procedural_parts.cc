@@ -171,8 +171,8 @@ void BuildTeeth(Mesh& mesh, bool upper, double front_z) {
   constexpr int kSamples = 17;
   constexpr double kThickness = 0.006, kArchSpan = 80.0 * kPi / 180.0;
   const double half_width = upper ? 0.0195 : 0.0182, depth = upper ? 0.024 : 0.0225;
-  const double top = upper ? kMouthY + 0.008 : kMouthY - 0.0030;
-  const double bottom = upper ? kMouthY - 0.0020 : kMouthY - 0.0095;
+  const double top = upper ? kMouthY + 0.007 : kMouthY - 0.0030;
+  const double bottom = upper ? kMouthY - 0.0020 : kMouthY - 0.0075;
   const double fz = upper ? front_z : front_z - 0.0015;
   const Vec3d centre(0, 0.5 * (top + bottom), fz - depth);
   (upper ? mesh.upper_teeth_front : mesh.lower_teeth_front) = Vec3d(0, centre.y(), fz);

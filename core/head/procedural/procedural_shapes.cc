@@ -3,7 +3,8 @@
 // tissue that changes with age. Each is a displacement field per unit coefficient; rigid parts
 // sample it at their anchor (procedural_blendshapes.cc). Fields near the eyes move the upper and
 // lower lid alike (x scaling, rotation and depth about the eye centre), so that the eyelid
-// blendshapes still close the lids of every shape.
+// blendshapes still close the lids of every shape; fields at the mouth move the two edges of the
+// slit alike (its duplicated vertices), so that no shape parts or crosses the lips at rest.
 #include <algorithm>
 #include <cmath>
 
@@ -49,13 +50,16 @@ DisplacementField ShapeField(int k) {
         return Vec3d(0.15 * p.x() * Bump(p, {0, -0.008, 0.098}, {0.016, 0.012, 0.02}), 0, 0);
       };
     case kShapeEyeSpacing:
-      return TermsField({Sym({kEyeX, 0.031, 0.058}, {0.016, 0.012, 0.03}, {0.002, 0, 0})});  // on the eyeball
+      return TermsField({Sym({kEyeX, 0.031, 0.070}, {0.016, 0.012, 0.03}, {0.002, 0, 0})});  // at the cornea
     case kShapeChin:
       return TermsField({One({0, kChinY, 0.078}, {0.017, 0.011, 0.02}, {0, -0.001, 0.004})});
     case kShapeCheekbones:
       return TermsField({Sym({0.047, 0.009, 0.07}, {0.013, 0.010, 0.03}, {0.0022, 0, 0.0022})});
-    case kShapeLipFullness:
-      return TermsField({Lips(kLipCentre, {0.020, 0.008, 0.015}, {0, 0.0007, 0.0015}, {0, -0.0008, 0.0016})});
+    case kShapeLipFullness:  // both lips forward, each vermilion taller away from the slit
+      return [](const Vec3d& p, double) {
+        const double w = Bump(p, kLipCentre, {0.020, 0.008, 0.015});
+        return Vec3d(0, 0.12 * (p.y() - kMouthY) * w, 0.0015 * w);
+      };
     case kShapeForehead:
       return TermsField({One({0, 0.085, 0.07}, {0.040, 0.020, 0.03}, {0, 0, -0.004})});
     case kShapeEarSize:
@@ -95,9 +99,15 @@ DisplacementField ShapeField(int k) {
     case kShapeUpperLipHeight:
       return TermsField({One({0, kMouthY - 0.010, 0.085}, {0.030, 0.020, 0.03}, {0, -0.0015, 0})});
     case kShapeUpperLipThickness:
-      return TermsField({Lips({0, kMouthY + 0.004, 0.090}, {0.018, 0.004, 0.015}, {0, 0.0008, 0.0010}, {0, 0, 0})});
+      return [](const Vec3d& p, double) {
+        const double w = Bump(p, {0, kMouthY + 0.004, 0.090}, {0.018, 0.004, 0.015});
+        return Vec3d(0, 0.16 * std::max(0.0, p.y() - kMouthY) * w, 0.0010 * w);
+      };
     case kShapeLowerLipThickness:
-      return TermsField({Lips({0, kMouthY - 0.005, 0.088}, {0.017, 0.005, 0.015}, {0, 0, 0}, {0, -0.0009, 0.0012})});
+      return [](const Vec3d& p, double) {
+        const double w = Bump(p, {0, kMouthY - 0.005, 0.088}, {0.017, 0.005, 0.015});
+        return Vec3d(0, 0.16 * std::min(0.0, p.y() - kMouthY) * w, 0.0012 * w);
+      };
     case kShapeLipProtrusion:
       return TermsField({One({0, kMouthY, 0.088}, {0.022, 0.014, 0.03}, {0, 0, 0.0025})});
     case kShapeChinHeight:

@@ -17,6 +17,9 @@ namespace {
 
 constexpr double kFaceHalfAngle = 60.0 * kDeg;
 constexpr double kLidTuck = 0.0008;  // folded lid skin tucks this far behind the margin
+// A shut lid bulges this much further over the cornea, fading to the margins and canthi: the
+// lid's thickness, so that no drawn shape brings the cornea through it.
+constexpr double kClosedLidBulge = 0.0004;
 
 std::vector<double> Linspace(double a, double b, int intervals) {
   std::vector<double> out;
@@ -85,12 +88,11 @@ void FoldEyelid(VertexInfo& v, double y, bool below_slit, const Mesh& mesh) {
     if (!inside) continue;
     const Vec3d& c = mesh.eye_centre[eye];
     v.lid_eye = eye;
-    v.lid_closed = Vec3d(x, y, LidZ(x, y, c));
+    const double f = below_slit ? (kEyeCutY - y) / (kEyeCutY - lower) : (y - kEyeCutY) / (upper - kEyeCutY);
+    v.lid_closed = Vec3d(x, y, LidZ(x, y, c) + kClosedLidBulge * (1.0 - f * f) * (1.0 - u * u));
     if (!below_slit) {
-      const double f = (y - kEyeCutY) / (upper - kEyeCutY);
       v.p = Vec3d(x, upper, LidZ(x, upper, c) - kLidTuck * f);
     } else {
-      const double f = (kEyeCutY - y) / (kEyeCutY - lower);
       v.p = Vec3d(x, lower, LidZ(x, lower, c) - kLidTuck * f);
     }
     return;

@@ -2,15 +2,22 @@
 // Fitzpatrick types, not clustered; facial hair on male-typical faces only, in every style,
 // each style covering its region of the face; drawn shapes spread wide within the plausible
 // range, the chin never set back far enough to bare the teeth.
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <set>
+#include <string>
 
 #include "core/generator/procedural/appearance_painter.h"
 #include "core/generator/procedural/identity_shape.h"
 #include "core/generator/procedural/identity_traits.h"
+#include "core/generator/procedural/shaped_vertices.h"
 #include "core/head/face_anchors.h"
 #include "core/head/procedural_head.h"
 #include "gtest/gtest.h"
+#include "tests/ray_triangle.h"
 #include "tests/uv/uv_test_support.h"
 
 namespace gaia {
@@ -102,6 +109,119 @@ TEST(IdentityPopulation, EachBeardStyleGrowsHairWhereItBelongs) {
     EXPECT_EQ(BeardOffset(anchors, c.style, jaw_side) > grown, c.jaw_side) << "jaw side, style " << s;
     EXPECT_LT(BeardOffset(anchors, c.style, upper_cheek), 1e-6f) << "upper cheek, style " << s;
   }
+}
+
+// Distance along +z from p to the nearest skin triangle in front of it, or +∞ when no skin
+// triangle lies in front (the ray leaves through the mouth slit).
+double SkinInFront(const Points3f& v, const std::vector<std::array<int, 3>>& skin, const Vec3f& p) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& f : skin) {
+    const std::optional<double> t =
+        RayTriangle(v.row(f[0]).transpose().cast<double>(), v.row(f[1]).transpose().cast<double>(),
+                    v.row(f[2]).transpose().cast<double>(), p.cast<double>(), Vec3d::UnitZ());
+    if (t) nearest = std::min(nearest, *t);
+  }
+  return nearest;
+}
+
+// The triangles of the face island (skin only: no eyeball, tooth or cavity vertex).
+std::vector<std::array<int, 3>> FaceTriangles(const HeadModel& head) {
+  const std::set<int> face(head.masks.at("face").begin(), head.masks.at("face").end());
+  std::vector<std::array<int, 3>> skin;
+  for (int f = 0; f < head.num_faces(); ++f) {
+    if (face.count(head.faces(f, 0)) && face.count(head.faces(f, 1)) && face.count(head.faces(f, 2))) {
+      skin.push_back({head.faces(f, 0), head.faces(f, 1), head.faces(f, 2)});
+    }
+  }
+  return skin;
+}
+
+TEST(IdentityPopulation, TeethStayBehindTheLipsAndChin) {
+  // The teeth move rigidly under β while the lips and chin in front of them deform: no drawn
+  // face may bring its skin to the front of the teeth (they would show through the chin as a
+  // white patch), and none may leave the lips far in front of them.
+  const HeadModel& head = *ProceduralHeadShared();
+  const std::vector<std::array<int, 3>> skin = FaceTriangles(head);
+  // The teeth's front row near the midline: the vertices within 12 mm of it that are the most
+  // forward at their height.
+  std::vector<int> front;
+  for (int i : head.masks.at("teeth")) {
+    const Vec3f p = head.v_template.row(i).transpose();
+    if (std::abs(p.x()) > 0.012f) continue;
+    bool foremost = true;
+    for (int j : head.masks.at("teeth")) {
+      const Vec3f r = head.v_template.row(j).transpose();
+      if (std::abs(r.x() - p.x()) < 1e-4f && std::abs(r.y() - p.y()) < 1e-4f && r.z() > p.z() + 1e-4f) foremost = false;
+    }
+    if (foremost) front.push_back(i);
+  }
+  ASSERT_GE(front.size(), 8u);
+  constexpr int kShapes = 200;
+  double worst = std::numeric_limits<double>::infinity();
+  for (int seed = 0; seed < kShapes; ++seed) {
+    const Points3f v = ShapedVertices(head, DrawIdentityShape(head, DrawIdentityTraits(seed), seed));
+    for (int i : front) {
+      const double gap = SkinInFront(v, skin, v.row(i).transpose());
+      if (!std::isfinite(gap)) continue;  // seen between parted lips
+      worst = std::min(worst, gap);
+      // 1 mm: a tooth Gaussian's half-thickness and the skin's, with a margin.
+      EXPECT_GT(gap, 0.001) << "tooth vertex " << i << " at y " << v(i, 1) << ", seed " << seed;
+    }
+  }
+  RecordProperty("worst_clearance_mm", std::to_string(1000 * worst));
+  std::printf("worst clearance %.2f mm\n", 1000 * worst);
+}
+
+TEST(IdentityPopulation, ClosedLidsCoverTheEyeballs) {
+  // The eyeballs move rigidly under β while the lids deform with the face: on every drawn face
+  // the shut lids (the eyelid blendshapes added to the shaped head) lie in front of the cornea
+  // with the lid's thickness to spare, and no skin around the eye lets the eyeball through.
+  const HeadModel& head = *ProceduralHeadShared();
+  std::vector<std::array<int, 3>> skin;  // the face's triangles within 25 mm of an eye (x, y)
+  for (const auto& f : FaceTriangles(head)) {
+    const Vec3f m = (head.v_template.row(f[0]) + head.v_template.row(f[1]) + head.v_template.row(f[2])).transpose() / 3.0f;
+    for (int joint : {kLeftEyeJoint, kRightEyeJoint}) {
+      const Vec3f c = (head.j_regressor.row(joint) * head.v_template).transpose();
+      if ((m - c).head<2>().norm() < 0.025f) {
+        skin.push_back(f);
+        break;
+      }
+    }
+  }
+  struct Front { int vertex; bool cornea; };
+  std::vector<Front> front;  // eyeball vertices within 60° of the gaze axis; the cornea within 30°
+  for (const char* mask : {"left_eyeball", "right_eyeball"}) {
+    const int joint = std::string(mask) == "left_eyeball" ? kLeftEyeJoint : kRightEyeJoint;
+    const Vec3f c = (head.j_regressor.row(joint) * head.v_template).transpose();
+    for (int i : head.masks.at(mask)) {
+      const Vec3f d = head.v_template.row(i).transpose() - c;
+      if (d.z() > 0.5f * d.norm()) front.push_back({i, d.z() > 0.866f * d.norm()});
+    }
+  }
+  ASSERT_GE(front.size(), 40u);
+  constexpr int kShapes = 200;
+  double worst_cornea = std::numeric_limits<double>::infinity(), worst = worst_cornea;
+  for (int seed = 0; seed < kShapes; ++seed) {
+    const Points3f v = ShapedVertices(head, DrawIdentityShape(head, DrawIdentityTraits(seed), seed)) + head.l_eyelid + head.r_eyelid;
+    for (const Front& f : front) {
+      // A ray along the seam where the lids meet, or along a mesh edge, may pass between
+      // triangles: the nearest of five rays 0.5 mm apart.
+      const Vec3f p = v.row(f.vertex).transpose();
+      double gap = std::numeric_limits<double>::infinity();
+      for (const Vec3f& o : {Vec3f(0, 0, 0), Vec3f(0, -5e-4f, 0), Vec3f(0, 5e-4f, 0), Vec3f(-5e-4f, 0, 0), Vec3f(5e-4f, 0, 0)}) {
+        gap = std::min(gap, SkinInFront(v, skin, p + o));
+      }
+      EXPECT_TRUE(std::isfinite(gap)) << "eyeball vertex " << f.vertex << " is in front of the skin, seed " << seed;
+      if (!std::isfinite(gap)) continue;
+      if (f.cornea) {
+        worst_cornea = std::min(worst_cornea, gap);
+        EXPECT_GT(gap, 0.0006) << "cornea vertex " << f.vertex << ", seed " << seed;
+      } else {
+        worst = std::min(worst, gap);
+      }
+    }
+  }
+  std::printf("worst lid clearance: cornea %.2f mm, around it %.2f mm\n", 1000 * worst_cornea, 1000 * worst);
 }
 
 TEST(IdentityPopulation, ShapesSpreadWideWithinThePlausibleRangeAndKeepTheChinForward) {
