@@ -116,6 +116,11 @@ TEST(IdentityPopulation, EachBeardStyleGrowsHairWhereItBelongs) {
 double SkinInFront(const Points3f& v, const std::vector<std::array<int, 3>>& skin, const Vec3f& p) {
   double nearest = std::numeric_limits<double>::infinity();
   for (const auto& f : skin) {
+    const float x0 = v(f[0], 0), x1 = v(f[1], 0), x2 = v(f[2], 0), y0 = v(f[0], 1), y1 = v(f[1], 1), y2 = v(f[2], 1);
+    if (p.x() < std::min({x0, x1, x2}) || p.x() > std::max({x0, x1, x2}) || p.y() < std::min({y0, y1, y2}) ||
+        p.y() > std::max({y0, y1, y2})) {
+      continue;  // the ray along z misses the triangle's (x, y) box
+    }
     const std::optional<double> t =
         RayTriangle(v.row(f[0]).transpose().cast<double>(), v.row(f[1]).transpose().cast<double>(),
                     v.row(f[2]).transpose().cast<double>(), p.cast<double>(), Vec3d::UnitZ());
@@ -124,16 +129,38 @@ double SkinInFront(const Points3f& v, const std::vector<std::array<int, 3>>& ski
   return nearest;
 }
 
-// The triangles of the face island (skin only: no eyeball, tooth or cavity vertex).
-std::vector<std::array<int, 3>> FaceTriangles(const HeadModel& head) {
+// The triangles of the face island (skin only: no eyeball, tooth or cavity vertex) whose
+// centroid lies within `radius` of one of `centres` in (x, y).
+std::vector<std::array<int, 3>> FaceTrianglesNear(const HeadModel& head, const std::vector<Vec3f>& centres, float radius) {
   const std::set<int> face(head.masks.at("face").begin(), head.masks.at("face").end());
   std::vector<std::array<int, 3>> skin;
   for (int f = 0; f < head.num_faces(); ++f) {
-    if (face.count(head.faces(f, 0)) && face.count(head.faces(f, 1)) && face.count(head.faces(f, 2))) {
-      skin.push_back({head.faces(f, 0), head.faces(f, 1), head.faces(f, 2)});
+    const std::array<int, 3> t = {head.faces(f, 0), head.faces(f, 1), head.faces(f, 2)};
+    if (!face.count(t[0]) || !face.count(t[1]) || !face.count(t[2])) continue;
+    const Vec3f m = (head.v_template.row(t[0]) + head.v_template.row(t[1]) + head.v_template.row(t[2])).transpose() / 3.0f;
+    for (const Vec3f& c : centres) {
+      if ((m - c).head<2>().norm() < radius) {
+        skin.push_back(t);
+        break;
+      }
     }
   }
   return skin;
+}
+
+// T + B_S(β) (shaped_vertices.h) at the vertices of `skin` and `extra` only, the template
+// elsewhere: the tests below look at a few hundred vertices of hundreds of faces.
+Points3f ShapedAt(const HeadModel& head, const std::vector<float>& beta, const std::vector<std::array<int, 3>>& skin,
+                  const std::vector<int>& extra) {
+  std::set<int> used(extra.begin(), extra.end());
+  for (const auto& t : skin) used.insert(t.begin(), t.end());
+  Points3f v = head.v_template;
+  for (int i : used) {
+    for (size_t k = 0; k < beta.size(); ++k) {
+      for (int c = 0; c < 3; ++c) v(i, c) += beta[k] * head.shapedirs(static_cast<int>(k), 3 * i + c);
+    }
+  }
+  return v;
 }
 
 TEST(IdentityPopulation, TeethStayBehindTheLipsAndChin) {
@@ -141,7 +168,8 @@ TEST(IdentityPopulation, TeethStayBehindTheLipsAndChin) {
   // face may bring its skin to the front of the teeth (they would show through the chin as a
   // white patch), and none may leave the lips far in front of them.
   const HeadModel& head = *ProceduralHeadShared();
-  const std::vector<std::array<int, 3>> skin = FaceTriangles(head);
+  const FaceAnchors anchors = ComputeFaceAnchors(head);
+  const std::vector<std::array<int, 3>> skin = FaceTrianglesNear(head, {anchors.mouth}, 0.035f);
   // The teeth's front row near the midline: the vertices within 12 mm of it that are the most
   // forward at their height.
   std::vector<int> front;
@@ -159,7 +187,7 @@ TEST(IdentityPopulation, TeethStayBehindTheLipsAndChin) {
   constexpr int kShapes = 200;
   double worst = std::numeric_limits<double>::infinity();
   for (int seed = 0; seed < kShapes; ++seed) {
-    const Points3f v = ShapedVertices(head, DrawIdentityShape(head, DrawIdentityTraits(seed), seed));
+    const Points3f v = ShapedAt(head, DrawIdentityShape(head, DrawIdentityTraits(seed), seed), skin, front);
     for (int i : front) {
       const double gap = SkinInFront(v, skin, v.row(i).transpose());
       if (!std::isfinite(gap)) continue;  // seen between parted lips
@@ -177,39 +205,36 @@ TEST(IdentityPopulation, ClosedLidsCoverTheEyeballs) {
   // the shut lids (the eyelid blendshapes added to the shaped head) lie in front of the cornea
   // with the lid's thickness to spare, and no skin around the eye lets the eyeball through.
   const HeadModel& head = *ProceduralHeadShared();
-  std::vector<std::array<int, 3>> skin;  // the face's triangles within 25 mm of an eye (x, y)
-  for (const auto& f : FaceTriangles(head)) {
-    const Vec3f m = (head.v_template.row(f[0]) + head.v_template.row(f[1]) + head.v_template.row(f[2])).transpose() / 3.0f;
-    for (int joint : {kLeftEyeJoint, kRightEyeJoint}) {
-      const Vec3f c = (head.j_regressor.row(joint) * head.v_template).transpose();
-      if ((m - c).head<2>().norm() < 0.025f) {
-        skin.push_back(f);
-        break;
-      }
-    }
-  }
+  const std::vector<Vec3f> eyes = {(head.j_regressor.row(kLeftEyeJoint) * head.v_template).transpose(),
+                                   (head.j_regressor.row(kRightEyeJoint) * head.v_template).transpose()};
+  const std::vector<std::array<int, 3>> skin = FaceTrianglesNear(head, eyes, 0.022f);
   struct Front { int vertex; bool cornea; };
   std::vector<Front> front;  // eyeball vertices within 60° of the gaze axis; the cornea within 30°
-  for (const char* mask : {"left_eyeball", "right_eyeball"}) {
-    const int joint = std::string(mask) == "left_eyeball" ? kLeftEyeJoint : kRightEyeJoint;
-    const Vec3f c = (head.j_regressor.row(joint) * head.v_template).transpose();
-    for (int i : head.masks.at(mask)) {
-      const Vec3f d = head.v_template.row(i).transpose() - c;
-      if (d.z() > 0.5f * d.norm()) front.push_back({i, d.z() > 0.866f * d.norm()});
+  std::vector<int> front_vertices;
+  for (int eye = 0; eye < 2; ++eye) {
+    for (int i : head.masks.at(eye == 0 ? "left_eyeball" : "right_eyeball")) {
+      const Vec3f d = head.v_template.row(i).transpose() - eyes[eye];
+      if (d.z() > 0.5f * d.norm()) {
+        front.push_back({i, d.z() > 0.866f * d.norm()});
+        front_vertices.push_back(i);
+      }
     }
   }
   ASSERT_GE(front.size(), 40u);
   constexpr int kShapes = 200;
   double worst_cornea = std::numeric_limits<double>::infinity(), worst = worst_cornea;
   for (int seed = 0; seed < kShapes; ++seed) {
-    const Points3f v = ShapedVertices(head, DrawIdentityShape(head, DrawIdentityTraits(seed), seed)) + head.l_eyelid + head.r_eyelid;
+    const Points3f v = ShapedAt(head, DrawIdentityShape(head, DrawIdentityTraits(seed), seed), skin, front_vertices) +
+                       head.l_eyelid + head.r_eyelid;
     for (const Front& f : front) {
       // A ray along the seam where the lids meet, or along a mesh edge, may pass between
-      // triangles: the nearest of five rays 0.5 mm apart.
+      // triangles: then the nearest of four rays 0.5 mm beside it.
       const Vec3f p = v.row(f.vertex).transpose();
-      double gap = std::numeric_limits<double>::infinity();
-      for (const Vec3f& o : {Vec3f(0, 0, 0), Vec3f(0, -5e-4f, 0), Vec3f(0, 5e-4f, 0), Vec3f(-5e-4f, 0, 0), Vec3f(5e-4f, 0, 0)}) {
-        gap = std::min(gap, SkinInFront(v, skin, p + o));
+      double gap = SkinInFront(v, skin, p);
+      if (!std::isfinite(gap)) {
+        for (const Vec3f& o : {Vec3f(0, -5e-4f, 0), Vec3f(0, 5e-4f, 0), Vec3f(-5e-4f, 0, 0), Vec3f(5e-4f, 0, 0)}) {
+          gap = std::min(gap, SkinInFront(v, skin, p + o));
+        }
       }
       EXPECT_TRUE(std::isfinite(gap)) << "eyeball vertex " << f.vertex << " is in front of the skin, seed " << seed;
       if (!std::isfinite(gap)) continue;
