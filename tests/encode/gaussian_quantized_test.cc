@@ -227,10 +227,8 @@ double Psnr(const std::vector<float>& a, const std::vector<float>& b) {
 TEST(GaussianQuantized, RenderOfAT256FrameIsWithin45DbOfFloat32) {
   const TestPipeline p = MakePipeline(ProceduralHeadShared(), 256, 3);
   auto avatar = p.NewAvatar();
-  FlameParams frame;
-  frame.expr = {0.8f, -0.6f, 0.4f};
-  frame.rotation = {0.05f, 0.3f, 0.0f};
-  frame.jaw_pose = {0.2f, 0, 0};
+  FlameParams frame = TurnedExpressiveFrame(0.3f);
+  frame.rotation[0] = 0.05f;
   const GaussianCloud& cloud = avatar->Animate(frame);
   const GaussianCloud canonical = IdentityCanonical(p);
   const GaussianQuantizedLayout layout = RigLayout(p);

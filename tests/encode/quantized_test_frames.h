@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "core/encode/gaussian_quantized.h"
+#include "core/head/flame_params.h"
 #include "core/render/sh_rotation.h"
 #include "core/util/rng.h"
 #include "tests/avatar/avatar_test_support.h"
@@ -32,6 +33,16 @@ inline void StoreRotation(const Eigen::Quaternionf& q, float* out) {
   out[1] = q.x();
   out[2] = q.y();
   out[3] = q.z();
+}
+
+// The avatar frame these tests encode: an expression, the head turned by `yaw` rad, the jaw open
+// by 0.2 rad.
+inline FlameParams TurnedExpressiveFrame(float yaw) {
+  FlameParams params;
+  params.expr = {0.8f, -0.6f, 0.4f};
+  params.rotation = {0.0f, yaw, 0.0f};
+  params.jaw_pose = {0.2f, 0, 0};
+  return params;
 }
 
 struct QuantizedTestFrame {

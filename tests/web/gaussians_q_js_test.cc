@@ -83,11 +83,7 @@ Encoded RandomCloudFrame() {
 Encoded AvatarFrame(int t) {
   const TestPipeline p = MakePipeline(ProceduralHeadShared(), t, 3);
   auto avatar = p.NewAvatar();
-  FlameParams params;
-  params.expr = {0.8f, -0.6f, 0.4f};
-  params.rotation = {0.0f, 0.25f, 0.0f};
-  params.jaw_pose = {0.2f, 0, 0};
-  const GaussianCloud& cloud = avatar->Animate(params);
+  const GaussianCloud& cloud = avatar->Animate(TurnedExpressiveFrame(0.25f));
   GaussianCloud current(cloud.size(), 1);
   const CanonicalAttributes now = CanonicalOf(avatar->canonical());
   current.scales.assign(now.scales.begin(), now.scales.end());

@@ -29,6 +29,21 @@ DisplacementField StretchBelow(double from, double rate) {
   };
 }
 
+enum class Vermilion { kBoth, kUpper, kLower };
+
+// A lip field that leaves the slit where it is: within a Bump window about `centre`, the chosen
+// vermilion scales vertically about the slit (kMouthY) by `rate` and moves `forward` along z.
+DisplacementField VermilionField(const Vec3d& centre, const Vec3d& sigma, Vermilion lips, double rate, double forward) {
+  return [=](const Vec3d& p, double) {
+    const double w = Bump(p, centre, sigma);
+    const double dy = p.y() - kMouthY;
+    const double lip = lips == Vermilion::kUpper   ? std::max(0.0, dy)
+                       : lips == Vermilion::kLower ? std::min(0.0, dy)
+                                                   : dy;
+    return Vec3d(0, rate * lip * w, forward * w);
+  };
+}
+
 }  // namespace
 
 DisplacementField ShapeField(int k) {
@@ -56,10 +71,7 @@ DisplacementField ShapeField(int k) {
     case kShapeCheekbones:
       return TermsField({Sym({0.047, 0.009, 0.07}, {0.013, 0.010, 0.03}, {0.0022, 0, 0.0022})});
     case kShapeLipFullness:  // both lips forward, each vermilion taller away from the slit
-      return [](const Vec3d& p, double) {
-        const double w = Bump(p, kLipCentre, {0.020, 0.008, 0.015});
-        return Vec3d(0, 0.12 * (p.y() - kMouthY) * w, 0.0015 * w);
-      };
+      return VermilionField(kLipCentre, {0.020, 0.008, 0.015}, Vermilion::kBoth, 0.12, 0.0015);
     case kShapeForehead:
       return TermsField({One({0, 0.085, 0.07}, {0.040, 0.020, 0.03}, {0, 0, -0.004})});
     case kShapeEarSize:
@@ -99,15 +111,9 @@ DisplacementField ShapeField(int k) {
     case kShapeUpperLipHeight:
       return TermsField({One({0, kMouthY - 0.010, 0.085}, {0.030, 0.020, 0.03}, {0, -0.0015, 0})});
     case kShapeUpperLipThickness:
-      return [](const Vec3d& p, double) {
-        const double w = Bump(p, {0, kMouthY + 0.004, 0.090}, {0.018, 0.004, 0.015});
-        return Vec3d(0, 0.16 * std::max(0.0, p.y() - kMouthY) * w, 0.0010 * w);
-      };
+      return VermilionField({0, kMouthY + 0.004, 0.090}, {0.018, 0.004, 0.015}, Vermilion::kUpper, 0.16, 0.0010);
     case kShapeLowerLipThickness:
-      return [](const Vec3d& p, double) {
-        const double w = Bump(p, {0, kMouthY - 0.005, 0.088}, {0.017, 0.005, 0.015});
-        return Vec3d(0, 0.16 * std::min(0.0, p.y() - kMouthY) * w, 0.0012 * w);
-      };
+      return VermilionField({0, kMouthY - 0.005, 0.088}, {0.017, 0.005, 0.015}, Vermilion::kLower, 0.16, 0.0012);
     case kShapeLipProtrusion:
       return TermsField({One({0, kMouthY, 0.088}, {0.022, 0.014, 0.03}, {0, 0, 0.0025})});
     case kShapeChinHeight:
