@@ -29,8 +29,9 @@ namespace gaia {
 // 4: a photo identity's hair colour read just above its hairline (MeasurePhotoAppearance), and
 // hair over its forehead where the photo shows some (WithPhotoAppearance); 5: skin's white
 // specular sheen, teeth that no longer show through the chin, lips that no drawn shape crosses
-// or parts, eyeballs that no drawn shape pushes through the shut lids.
-inline constexpr int kProceduralGeneratorVersion = 5;
+// or parts, eyeballs that no drawn shape pushes through the shut lids; 6: shut lids that cover
+// the eye (the folded lid skin sized for the shut lid, turned and relit as it closes).
+inline constexpr int kProceduralGeneratorVersion = 6;
 inline constexpr int kNeuralGeneratorVersion = 1;
 
 class AvatarRuntime {

@@ -5,9 +5,11 @@
 
 #include "absl/strings/str_format.h"
 #include "core/generator/procedural/appearance_painter.h"
+#include "core/generator/procedural/baked_light.h"
 #include "core/generator/procedural/expression_creases.h"
 #include "core/generator/procedural/identity_shape.h"
 #include "core/generator/procedural/identity_traits.h"
+#include "core/generator/procedural/lid_edges.h"
 #include "core/generator/procedural/shaped_vertices.h"
 #include "core/head/flame_params.h"
 #include "core/render/sh.h"
@@ -17,56 +19,21 @@
 namespace gaia {
 namespace {
 
-// Cavity occlusion of each template vertex: how far the neighbours' mean lies above the vertex
-// along its normal, relative to the edge length (concave → darker), smoothed twice.
-std::vector<float> VertexOcclusion(const HeadModel& head) {
-  const int nv = head.num_vertices();
-  std::vector<std::vector<int>> neighbours(nv);
-  for (int f = 0; f < head.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) {
-      neighbours[head.faces(f, k)].push_back(head.faces(f, (k + 1) % 3));
-      neighbours[head.faces(f, k)].push_back(head.faces(f, (k + 2) % 3));
-    }
-  }
-  Points3f normals = Points3f::Zero(nv, 3);
-  for (int f = 0; f < head.num_faces(); ++f) {
-    const Vec3f a = head.v_template.row(head.faces(f, 0)), b = head.v_template.row(head.faces(f, 1)),
-                c = head.v_template.row(head.faces(f, 2));
-    for (int k = 0; k < 3; ++k) normals.row(head.faces(f, k)) += (b - a).cross(c - a).transpose();
-  }
-  std::vector<float> cavity(nv, 0.0f);
-  for (int v = 0; v < nv; ++v) {
-    if (neighbours[v].empty() || normals.row(v).norm() == 0) continue;
-    Vec3f mean = Vec3f::Zero();
-    float edge = 0;
-    for (int u : neighbours[v]) {
-      mean += head.v_template.row(u).transpose();
-      edge += (head.v_template.row(u) - head.v_template.row(v)).norm();
-    }
-    mean /= static_cast<float>(neighbours[v].size());
-    edge /= static_cast<float>(neighbours[v].size());
-    const Vec3f n = normals.row(v).normalized();
-    cavity[v] = edge > 0 ? n.dot(mean - head.v_template.row(v).transpose()) / edge : 0.0f;
-  }
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<float> smooth(nv);
-    for (int v = 0; v < nv; ++v) {
-      float sum = cavity[v];
-      for (int u : neighbours[v]) sum += cavity[u];
-      smooth[v] = sum / static_cast<float>(neighbours[v].size() + 1);
-    }
-    cavity.swap(smooth);
-  }
-  std::vector<float> occlusion(nv);
-  for (int v = 0; v < nv; ++v) occlusion[v] = 1.0f - Clamp(3.0f * cavity[v], 0.0f, 0.45f);
-  return occlusion;
-}
+// Texels an eyelid moves further than this (head units, ≈ 0.5 mm) are the shut lid's.
+constexpr float kShutLidTravel = 0.008f;
+// A shut-lid Gaussian's extent across its lid (σ along the v-axis) is at most this share of its
+// distance to the lid's free edge on the shut head, and at least kShutLidMinFactor texels.
+constexpr float kLidEdgeClearance = 0.4f;
+constexpr float kShutLidMinFactor = 0.5f;
 
-// Soft key and fill light from the upper front, in the head's canonical frame.
-float BakedLight(const Vec3f& n) {
-  const Vec3f key = Vec3f(0.35f, 0.55f, 0.76f).normalized();
-  const Vec3f fill = Vec3f(-0.6f, 0.1f, 0.8f).normalized();
-  return 0.52f + 0.4f * std::max(0.0f, n.dot(key)) + 0.12f * std::max(0.0f, n.dot(fill));
+std::vector<float> TexelOcclusion(const UvBindings& b, const std::vector<float>& vertex_occlusion) {
+  std::vector<float> out(b.size());
+  for (int g = 0; g < b.size(); ++g) {
+    float o = 0;
+    for (int k = 0; k < 3; ++k) o += b.bary[g][k] * vertex_occlusion[b.vertices[g][k]];
+    out[g] = o;
+  }
+  return out;
 }
 
 // Painted attributes → the 22 raw channels of attribute_maps.h.
@@ -139,17 +106,15 @@ ProceduralGenerator::ProceduralGenerator(std::shared_ptr<const AvatarRig> rig) :
   anchors_ = ComputeFaceAnchors(head);
   regions_ = ClassifyTexels(head, b);
   template_surface_ = ComputeTexelSurface(head, b, head.v_template);
-  lids_closed_ = template_surface_.position;
-  if (head.has_eyelids()) {
-    lids_closed_ = ComputeTexelSurface(head, b, head.v_template + head.l_eyelid + head.r_eyelid).position;
-  }
-  const std::vector<float> vertex_occlusion = VertexOcclusion(head);
-  occlusion_.resize(b.size());
+  const Points3f shut = head.has_eyelids() ? Points3f(head.v_template + head.l_eyelid + head.r_eyelid) : head.v_template;
+  lids_closed_ = ComputeTexelSurface(head, b, shut).position;
+  occlusion_ = TexelOcclusion(b, VertexOcclusion(head, head.v_template));
+  shut_occlusion_ = TexelOcclusion(b, VertexOcclusion(head, shut));
+  shut_lid_.resize(b.size());
   for (int g = 0; g < b.size(); ++g) {
-    float o = 0;
-    for (int k = 0; k < 3; ++k) o += b.bary[g][k] * vertex_occlusion[b.vertices[g][k]];
-    occlusion_[g] = o;
+    shut_lid_[g] = (lids_closed_[g] - template_surface_.position[g]).norm() > kShutLidTravel * anchors_.unit;
   }
+  shut_edge_distance_ = LidEdgeDistances(head, shut, lids_closed_);
   for (int g = 0; g < b.size(); ++g) {
     if (!rig_->masks.face[b.texel[g]]) continue;
     mask_gaussians_.push_back(g);
@@ -188,7 +153,12 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
   }
   out.w_s = traits.ToLatent();
   const UvBindings& b = *rig_->map_bindings;
-  const TexelSurface surface = ComputeTexelSurface(head, b, ShapedVertices(head, out.beta));
+  const Points3f shaped = ShapedVertices(head, out.beta);
+  TexelSurface surface = ComputeTexelSurface(head, b, shaped);
+  UseTriangleFrames(head, b, shaped, shut_lid_, surface);
+  // The shut lid's Gaussians are sized for the shut surface (shut_lids.h).
+  const TexelSurface shut_surface =
+      head.has_eyelids() ? ComputeTexelSurface(head, b, shaped + head.l_eyelid + head.r_eyelid) : surface;
   const AppearancePainter painter(anchors_, traits);
   // Static (identity) creases: the expression lines an older face keeps at rest.
   std::vector<float> rest_crease(b.size(), 0.0f);
@@ -210,7 +180,12 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
       texel.occlusion = occlusion_[g];
       PaintedGaussian paint = painter.Paint(texel);
       paint.albedo *= 1.0f + 0.2f * traits.age * traits.age * rest_crease[g];
-      WriteRaw(paint, texel, surface.spacing[g], activation_, out.maps.texel(b.texel[g]));
+      const Vec2f& spacing = shut_lid_[g] ? shut_surface.spacing[g] : surface.spacing[g];
+      if (shut_lid_[g] && spacing.y() > 0) {
+        const float edge = kLidEdgeClearance * shut_edge_distance_[g] / spacing.y();
+        paint.scale_factor.y() = std::min(paint.scale_factor.y(), std::max(edge, kShutLidMinFactor));
+      }
+      WriteRaw(paint, texel, spacing, activation_, out.maps.texel(b.texel[g]));
     }
   });
   return out;

@@ -68,6 +68,11 @@ class ProceduralGenerator : public Generator {
   const std::vector<int>& mask_gaussians() const { return mask_gaussians_; }
   const std::vector<std::array<CreasePattern, kMaxCreases>>& creases() const { return creases_; }
   const std::vector<int>& crease_counts() const { return crease_counts_; }
+  // [G] the texels an eyelid moves (the folded lid skin that shuts the eye: shut_lids.h), the
+  // template's cavity occlusion and the shut-lid template's.
+  const std::vector<bool>& shut_lid() const { return shut_lid_; }
+  const std::vector<float>& occlusion() const { return occlusion_; }
+  const std::vector<float>& shut_occlusion() const { return shut_occlusion_; }
 
  private:
   std::shared_ptr<const AvatarRig> rig_;
@@ -77,6 +82,9 @@ class ProceduralGenerator : public Generator {
   TexelSurface template_surface_;
   std::vector<Vec3f> lids_closed_;         // [G] template positions with both eyelids closed
   std::vector<float> occlusion_;           // [G of the map bindings]
+  std::vector<float> shut_occlusion_;      // [G] with both eyelids closed
+  std::vector<bool> shut_lid_;             // [G]
+  std::vector<float> shut_edge_distance_;  // [G] to the nearest lid edge, both lids shut
   std::vector<int> mask_gaussians_;        // map-binding indices of M's texels
   std::vector<std::array<CreasePattern, kMaxCreases>> creases_;  // [mask_gaussians_]
   std::vector<int> crease_counts_;                                // [mask_gaussians_]

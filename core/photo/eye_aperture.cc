@@ -61,7 +61,8 @@ std::optional<double> CheekLuminance(const Rgb8Image& image, const EyeFrame& f) 
   return Median(std::move(values));
 }
 
-// The span from the first dark pixel to the last along one column, in pixels.
+// The span from the first dark pixel to the last along one column, in pixels; 0 where none is
+// dark (a shut lid, skin from brow to cheek); none where the column leaves the image.
 std::optional<double> DarkSpan(const Rgb8Image& image, const EyeFrame& f, double u, double dark_below) {
   const int steps = static_cast<int>(std::ceil((kAbove + kBelow) * f.width));
   std::optional<int> first, last;
@@ -74,7 +75,7 @@ std::optional<double> DarkSpan(const Rgb8Image& image, const EyeFrame& f, double
       last = k;
     }
   }
-  if (!first) return std::nullopt;
+  if (!first) return 0.0;
   return (*last - *first + 1) * (kAbove + kBelow) * f.width / steps;
 }
 

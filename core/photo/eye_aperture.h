@@ -11,8 +11,8 @@
 // its luminance is below kApertureDarkShare of the skin's (the median luminance of the cheek under
 // the eye: 0.45 … 0.6 w below c, 0.6 w wide). A column's aperture is the span from its first dark
 // pixel to its last (the upper lid's lash line to the lower lid's margin); the eye's is the median
-// of the three, in units of w. On the procedural renders an open eye reads 0.3–0.5 and a closed
-// one keeps its lash line and the lid's margin shadow, 0.25–0.6 of its open aperture.
+// of the three, in units of w. On the procedural renders an open eye reads 0.3–0.5 and a shut one
+// (closure 0.9) its lash line, 0.07–0.28 of its open aperture.
 //
 //   std::array<double, 2> a = MeasureEyeAperture(photo.image, photo.face.landmarks);  // NaN: unread
 //
@@ -28,13 +28,15 @@
 namespace gaia {
 
 inline constexpr double kApertureDarkShare = 0.5;
-// What a closed eye still shows of its open aperture (the lash line and the lid's margin shadow):
-// the median over five identities' renders (seeds 100, 110–113: 0.25, 0.58, 0.34, 0.59, 0.30).
-inline constexpr double kClosedApertureShare = 0.35;
+// What a closed eye still shows of its open aperture (the lash line where the lids meet): the
+// median over the procedural renders of seeds 100, 110, 112 and 113 at closure 0.9 (0.14, 0.07,
+// 0.28, 0.11; seed 111's shut face is not found). With generator v5, whose shut lids showed the
+// lash lines and margin shadow of the open eye, it was 0.35.
+inline constexpr double kClosedApertureShare = 0.12;
 
 // [left, right] apertures in units of the eye's width; NaN for an eye whose columns or cheek leave
-// the image or find no dark pixel, or whose corners are not finite, closer than 1 px or further
-// apart than the image's width + height.
+// the image, or whose corners are not finite, closer than 1 px or further apart than the image's
+// width + height; a column that finds no dark pixel (a shut lid) reads 0.
 std::array<double, 2> MeasureEyeAperture(const Rgb8Image& image, const Landmarks68& landmarks);
 
 // Eyelid closure in [0, 1] seen from an aperture and the open aperture of the same eye:

@@ -61,9 +61,9 @@ TEST(EyeAperture, ReadsTheOpeningOfDrawnEyes) {
     const std::array<double, 2> a = MeasureEyeAperture(d.image, d.landmarks);
     for (int k = 0; k < 2; ++k) EXPECT_NEAR(a[k] * 40, opening, 1.0) << opening << " eye " << k;
   }
-  // Pure skin: nothing dark, nothing read; an eye at the image's border: its columns leave it.
+  // Pure skin: nothing dark, a shut eye; an eye at the image's border: its columns leave it.
   DrawnEyes skin = Draw(0, 40);
-  EXPECT_TRUE(std::isnan(MeasureEyeAperture(skin.image, skin.landmarks)[0]));
+  EXPECT_EQ(MeasureEyeAperture(skin.image, skin.landmarks)[0], 0.0);
   DrawnEyes edge = Draw(12, 40);
   for (int i = 42; i < 48; ++i) edge.landmarks[i].y() -= 95;
   const std::array<double, 2> a = MeasureEyeAperture(edge.image, edge.landmarks);
@@ -108,10 +108,13 @@ TEST(EyeAperture, TrackKeepsTheWidestApertureThroughUnreadFrames) {
   EXPECT_EQ(c[1], 0.0);
 }
 
-// Renders of four identities closing both eyes (seeds the tracking test does not use): on
-// average over them the aperture shrinks with every step, and each identity's closed eye reads
-// well below its open one. Measured (2026-12-24): closed / open 0.58, 0.34, 0.59, 0.30; seed 112,
-// whose open eyes are narrow, reads 0.293 open and 0.357 at 0.3.
+// Renders of four identities closing both eyes (seeds the tracking test does not use): each
+// identity's aperture shrinks with every step and its closed eye reads well below its open one.
+// face-api's detector misses a dark face with its eyes shut (seed 111 at 0.9): such a frame is
+// left out, at most one of the sixteen. Measured (2026-12-25, generator v6: shut lids turned and
+// relit, shut_lids.h): closed / open 0.07, –, 0.28, 0.11; every step shrinks every identity's
+// aperture. Before (v5: the folded lid skin edge-on when shut) 0.58, 0.34, 0.59, 0.30, and seed
+// 112 read wider at 0.3 than open.
 TEST(EyeAperture, ShrinksAsRenderedEyelidsClose) {
   constexpr double kClosures[] = {0.0, 0.3, 0.6, 0.9};
   constexpr int kFirstSeed = 110, kSeeds = 4;
@@ -127,23 +130,34 @@ TEST(EyeAperture, ShrinksAsRenderedEyelidsClose) {
   const CommandResult tool = RunTool(absl::StrCat("render-set ", (dir / "set.json").string(), " --out ", (dir / "out").string()));
   ASSERT_EQ(tool.exit_code, 0) << tool.output;
   const FaceModels models = LoadFaceModels(kDefaultFaceModelsDir, {.threads = 1}).value();
-  std::vector<double> mean(std::size(kClosures), 0.0);
+  int undetected = 0;
   for (int seed = kFirstSeed; seed < kFirstSeed + kSeeds; ++seed) {
-    std::vector<double> read;
+    std::vector<double> read;  // NaN: no face found
     for (double e : kClosures) {
       const std::string bytes =
           ReadFileBytes((dir / "out" / absl::StrCat("s", seed, "_", static_cast<int>(10 * e), ".png")).string(), "render").value();
-      const PhotoFit photo = FindPhotoFace(models, {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}).value();
-      const std::array<double, 2> a = MeasureEyeAperture(photo.image, photo.face.landmarks);
+      const absl::StatusOr<PhotoFit> photo = FindPhotoFace(models, {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+      if (!photo.ok()) {
+        ++undetected;
+        read.push_back(std::nan(""));
+        continue;
+      }
+      const std::array<double, 2> a = MeasureEyeAperture(photo->image, photo->face.landmarks);
       ASSERT_FALSE(std::isnan(a[0]) || std::isnan(a[1])) << seed << " at " << e;
       read.push_back(0.5 * (a[0] + a[1]));
-      mean[read.size() - 1] += read.back() / kSeeds;
     }
     std::printf("seed %d apertures %.3f %.3f %.3f %.3f (closed / open %.2f)\n", seed, read[0], read[1], read[2], read[3],
                 read[3] / read[0]);
-    EXPECT_LT(read[3], 0.7 * read[0]) << seed;
+    ASSERT_FALSE(std::isnan(read[0])) << seed << ": the open face is found";
+    double previous = read[0];
+    for (size_t k = 1; k < read.size(); ++k) {
+      if (std::isnan(read[k])) continue;
+      EXPECT_LT(read[k], previous - 0.01) << seed << " step " << k;
+      previous = read[k];
+    }
+    if (!std::isnan(read[3])) EXPECT_LT(read[3], 0.5 * read[0]) << seed;
   }
-  for (size_t k = 1; k < mean.size(); ++k) EXPECT_LT(mean[k], mean[k - 1] - 0.01) << "step " << k;
+  EXPECT_LE(undetected, 1);
 }
 
 // The astronaut looks into the camera with open eyes: both read as open, like each other.

@@ -10,7 +10,8 @@
 // coming from what the embedding keeps: on these renders face-api reads the procedural head's long
 // chin ~1 cm high and the lower lids ~2 mm high. This test asserts the 3° on yaw and, on
 // pitch, 3° after removing the common offset (the mean signed error over the frontal renders),
-// with the raw figures printed. A negative control shows the set tells views apart: answering
+// with the raw figures printed. Generator v6 (2026-12-25, shut lids): yaw 2.77°, pitch 2.98° raw
+// (+3.05°; 2.61° without it). A negative control shows the set tells views apart: answering
 // "frontal" for every render misses by 8.8° on average.
 #include <cmath>
 #include <filesystem>

@@ -10,6 +10,9 @@
 // generator v3): face-api's eye opening shrinks by only 5 % at 0.9 closure, and the fit explained
 // that little with ψ. The same sequence on other identities: seeds 110, 112, 113 eyelids r 0.921,
 // 0.890, 0.992 (112's open eyes are narrow: its aperture follows the closure with r 0.79).
+// Generator v6 (2026-12-25: shut lids that cover the eye, shut_lids.h; kClosedApertureShare
+// 0.35 → 0.12): jaw r 0.991, eyelids r 0.984, aperture 0.984 (v5's lids read 0.127 of the eye's
+// width at 0.49 closure and the same at 0.89: r 0.894).
 #include <cmath>
 #include <filesystem>
 #include <fstream>

@@ -50,8 +50,8 @@ TEST(IdentityId, IsPinned) {
   // differs there, and the pin holds for release (NDEBUG) builds.
   const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
 #ifdef NDEBUG
-  EXPECT_EQ(fp, "48423e3b2546b16dcade58d8a12360aea6a6c5eb97f2da15494b25296fefb6bc");
-  EXPECT_EQ(IdentityId(fp, spec), "d6a08ddbfdf413bac064032bcc6556d05015d8cfe3644e218abaebef4bc8bf17");
+  EXPECT_EQ(fp, "ae828e3f5df68cb16745c54a7300b1ec4fc3cdcb2e1dd1b99f60440d9b16f5e6");
+  EXPECT_EQ(IdentityId(fp, spec), "b84dcc7b85371b0e99ded5605b4022fd6bc1bede5e533e9ed9859e1395c714fc");
 #endif
 }
 

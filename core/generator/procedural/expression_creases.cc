@@ -64,6 +64,8 @@ ExpressionCreases::ExpressionCreases(const ProceduralGenerator& generator,
     }
     texels_.push_back(t);
   }
+  shut_lids_ = ShutLidTexels(generator, *identity_, neutral);
+  shade_.assign(texels_.size(), 0.0f);
 }
 
 void ExpressionCreases::Generate(const ExpressionInput& input, AttributeMaps& delta) {
@@ -89,6 +91,7 @@ void ExpressionCreases::Generate(const ExpressionInput& input, AttributeMaps& de
       const float area_ratio = std::abs(raw_ratio - 1.0f) < kStrainDeadZone ? 1.0f : raw_ratio;
       shade += Clamp(0.25f * (area_ratio - 1.0f), -0.07f, 0.05f);
       if (t.cavity) shade += 0.18f * jaw_open;
+      shade_[n] = shade;
       for (int c = 0; c < 3; ++c) d[kAttrColor + c] = shade * t.colour[c] / t.colour_slope[c];
       if (t.mouth && area_ratio > 1.0f) {
         const float grow = 0.35f * std::log(std::min(area_ratio, 2.5f));  // per tangent axis
@@ -96,6 +99,8 @@ void ExpressionCreases::Generate(const ExpressionInput& input, AttributeMaps& de
       }
     }
   });
+  const ActivationConstants& k = generator_.activation();
+  for (const auto& [n, lid] : shut_lids_) TurnShutLid(lid, input.eyelids, shade_[n], k, delta.texel(lid.texel));
 }
 
 }  // namespace gaia

@@ -5,13 +5,15 @@
 // posed head and d the axis in UV units normalized on the neutral head, gives a compression
 // c = max(0, 1 − λ) that fades crease shading in; the area ratio of J against the neutral one
 // darkens compressed and lightens stretched skin; in the mouth region stretched Gaussians grow;
-// the mouth cavity and teeth brighten as the jaw opens. Offsets are in raw map units (the
+// the mouth cavity and teeth brighten as the jaw opens; the shut lids turn and take the shut lid's
+// light as the eyes close (shut_lids.h). Offsets are in raw map units (the
 // activations' local slopes at Ā convert colour and log-scale changes).
 #pragma once
 
 #include <memory>
 #include <vector>
 
+#include "core/generator/procedural/shut_lids.h"
 #include "core/generator/procedural_generator.h"
 
 namespace gaia {
@@ -41,6 +43,8 @@ class ExpressionCreases : public ExpressionBranch {
   float depth_;                         // crease depth, from the identity's age
   std::vector<Texel> texels_;
   std::vector<Crease> creases_;
+  std::vector<std::pair<int, ShutLidTexel>> shut_lids_;  // (index into texels_, the lid texel)
+  std::vector<float> shade_;                             // [texels_] this frame's relative colour change
 };
 
 }  // namespace gaia

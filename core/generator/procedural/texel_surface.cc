@@ -54,4 +54,18 @@ TexelSurface ComputeTexelSurface(const HeadModel& head, const UvBindings& b, con
   return s;
 }
 
+void UseTriangleFrames(const HeadModel& head, const UvBindings& b, const Points3f& v, const std::vector<bool>& which,
+                       TexelSurface& s) {
+  for (int g = 0; g < b.size(); ++g) {
+    if (!which[g]) continue;
+    const Eigen::Matrix<float, 3, 2> j = FaceUvJacobian(head, v, b.face[g]);
+    Vec3f n = j.col(0).cross(j.col(1));
+    const Vec3f t = j.col(0) - n.normalized() * n.normalized().dot(j.col(0));
+    if (!(n.norm() > 1e-12f) || !(t.norm() > 1e-9f)) continue;
+    n.normalize();
+    s.normal[g] = n.dot(s.normal[g]) < 0 ? -n : n;
+    s.tangent[g] = t.normalized();
+  }
+}
+
 }  // namespace gaia

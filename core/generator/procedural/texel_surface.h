@@ -25,4 +25,10 @@ Eigen::Matrix<float, 3, 2> FaceUvJacobian(const HeadModel& head, const Points3f&
 
 TexelSurface ComputeTexelSurface(const HeadModel& head, const UvBindings& bindings, const Points3f& v);
 
+// The normal and tangent of the texels `which` [G] replaced by their triangle's own (the normal
+// on the side of the interpolated one): where a fold makes the interpolated normals lean, as on
+// the folded lid skin (shut_lids.h), its Gaussians still lie in the surface.
+void UseTriangleFrames(const HeadModel& head, const UvBindings& bindings, const Points3f& v,
+                       const std::vector<bool>& which, TexelSurface& surface);
+
 }  // namespace gaia

@@ -1,0 +1,115 @@
+#include "core/generator/procedural/shut_lids.h"
+
+#include <cmath>
+#include <optional>
+
+#include "core/generator/procedural/baked_light.h"
+#include "core/generator/procedural/texel_surface.h"
+#include "core/render/sh.h"
+
+namespace gaia {
+namespace {
+
+// (tangent, bitangent, normal) of a triangle with vertices p and UV-edge inverse `uv_inverse`:
+// the tangent along +u, the normal the triangle's; none where it is degenerate.
+std::optional<Mat3f> TriangleFrame(const std::array<Vec3f, 3>& p, const Eigen::Matrix2f& uv_inverse) {
+  Eigen::Matrix<float, 3, 2> e3;
+  e3 << p[1] - p[0], p[2] - p[0];
+  const Eigen::Matrix<float, 3, 2> j = e3 * uv_inverse;
+  Vec3f n = e3.col(0).cross(e3.col(1));
+  if (!(n.norm() > 1e-12f)) return std::nullopt;
+  n.normalize();
+  Vec3f t = j.col(0) - n * n.dot(j.col(0));
+  if (!(t.norm() > 1e-12f)) return std::nullopt;
+  t.normalize();
+  Mat3f frame;
+  frame << t, n.cross(t), n;
+  return frame;
+}
+
+}  // namespace
+
+std::vector<std::pair<int, ShutLidTexel>> ShutLidTexels(const ProceduralGenerator& generator,
+                                                         const GeneratedIdentity& identity, const Points3f& neutral) {
+  std::vector<std::pair<int, ShutLidTexel>> out;
+  const HeadModel& head = *generator.rig().head;
+  if (!head.has_eyelids()) return out;
+  const UvBindings& b = *generator.rig().map_bindings;
+  const std::vector<int>& mask = generator.mask_gaussians();
+  TexelSurface open = ComputeTexelSurface(head, b, neutral);
+  UseTriangleFrames(head, b, neutral, generator.shut_lid(), open);  // as painted (procedural_generator.cc)
+  for (size_t m = 0; m < mask.size(); ++m) {
+    const int g = mask[m];
+    if (!generator.shut_lid()[g]) continue;
+    ShutLidTexel lid;
+    lid.texel = b.texel[g];
+    const int face = b.face[g];
+    float left = 0, right = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int v = head.faces(face, k);
+      left += head.l_eyelid.row(v).norm();
+      right += head.r_eyelid.row(v).norm();
+    }
+    lid.eye = left >= right ? 0 : 1;
+    const Points3f& closing = lid.eye == 0 ? head.l_eyelid : head.r_eyelid;
+    Eigen::Matrix2f e2;
+    for (int k = 0; k < 3; ++k) {
+      const int v = head.faces(face, k);
+      lid.corner[k] = neutral.row(v).transpose();
+      lid.closing[k] = closing.row(v).transpose();
+    }
+    for (int k = 1; k <= 2; ++k) {
+      e2.col(k - 1) = (head.uv.row(head.uv_faces(face, k)) - head.uv.row(head.uv_faces(face, 0))).transpose();
+    }
+    if (std::abs(e2.determinant()) < 1e-12f) continue;
+    lid.uv_inverse = e2.inverse();
+    const std::optional<Mat3f> frame = TriangleFrame(lid.corner, lid.uv_inverse);
+    if (!frame) continue;
+    lid.open_frame = *frame;
+    const float* a = identity.maps.texel(lid.texel);
+    for (int c = 0; c < 3; ++c) lid.rotation[c] = a[kAttrRotation + c];
+    for (int c = 0; c < kAttrColorChannels; ++c) lid.colour[c] = a[kAttrColor + c];
+    lid.open_occlusion = generator.occlusion()[g];
+    lid.shut_occlusion = generator.shut_occlusion()[g];
+    lid.open_light = BakedLight(open.normal[g]) * lid.open_occlusion;
+    // The painted normal lies on the side of the interpolated one: orient the frame's alike.
+    lid.flipped = lid.open_frame.col(2).dot(open.normal[g]) < 0;
+    if (lid.flipped) lid.open_frame.col(1) *= -1, lid.open_frame.col(2) *= -1;
+    out.emplace_back(static_cast<int>(m), lid);
+  }
+  return out;
+}
+
+void TurnShutLid(const ShutLidTexel& lid, const std::array<float, 2>& eyelids, float shade,
+                 const ActivationConstants& k, float* delta) {
+  const float e = eyelids[lid.eye];
+  if (e == 0.0f) return;
+  std::array<Vec3f, 3> now;
+  for (int i = 0; i < 3; ++i) now[i] = lid.corner[i] + e * lid.closing[i];
+  std::optional<Mat3f> frame = TriangleFrame(now, lid.uv_inverse);
+  if (!frame) return;
+  if (lid.flipped) frame->col(1) *= -1, frame->col(2) *= -1;
+  const Mat3f turn = *frame * lid.open_frame.transpose();
+  const Eigen::Vector4f q0 = ActivateRotation(lid.rotation.data(), k);
+  const Eigen::Quaternionf q = Eigen::Quaternionf(turn) * Eigen::Quaternionf(q0[0], q0[1], q0[2], q0[3]);
+  const Vec3f rotation = InverseRotation(q, k);
+  for (int c = 0; c < 3; ++c) delta[kAttrRotation + c] = rotation[c] - lid.rotation[c];
+  // Relit: the DC's display colour and band 1 scaled by the gain, band 1 (a vector along the
+  // painted normal, procedural_generator.cc) turned with the Gaussian.
+  const float occlusion = lid.open_occlusion + e * (lid.shut_occlusion - lid.open_occlusion);
+  const float relight = lid.open_light > 0 ? BakedLight(frame->col(2)) * occlusion / lid.open_light : 1.0f;
+  const float gain = (1.0f + shade) * relight;
+  float sh[kAttrColorChannels];
+  ActivateColor(lid.colour.data(), sh, k);
+  for (int c = 0; c < 3; ++c) {
+    delta[kAttrColor + c] = InverseColorDc(gain * (kShC0 * sh[c] + 0.5f), k) - lid.colour[c];
+    // (x, y, z) of the band-1 vector from its (y, −z, x) coefficients, turned.
+    const Vec3f band1 = gain * (turn * Vec3f(sh[9 + c], sh[3 + c], -sh[6 + c]));
+    const float turned[3] = {band1.y(), -band1.z(), band1.x()};
+    for (int b = 0; b < 3; ++b) {
+      delta[kAttrColor + 3 * (b + 1) + c] = InverseColorCoefficient(turned[b], k) - lid.colour[3 * (b + 1) + c];
+    }
+  }
+}
+
+}  // namespace gaia
