@@ -157,8 +157,7 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
   TexelSurface surface = ComputeTexelSurface(head, b, shaped);
   UseTriangleFrames(head, b, shaped, shut_lid_, surface);
   // The shut lid's Gaussians are sized for the shut surface (shut_lids.h).
-  const TexelSurface shut_surface =
-      head.has_eyelids() ? ComputeTexelSurface(head, b, shaped + head.l_eyelid + head.r_eyelid) : surface;
+  const Points3f shut = head.has_eyelids() ? Points3f(shaped + head.l_eyelid + head.r_eyelid) : shaped;
   const AppearancePainter painter(anchors_, traits);
   // Static (identity) creases: the expression lines an older face keeps at rest.
   std::vector<float> rest_crease(b.size(), 0.0f);
@@ -180,7 +179,7 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
       texel.occlusion = occlusion_[g];
       PaintedGaussian paint = painter.Paint(texel);
       paint.albedo *= 1.0f + 0.2f * traits.age * traits.age * rest_crease[g];
-      const Vec2f& spacing = shut_lid_[g] ? shut_surface.spacing[g] : surface.spacing[g];
+      const Vec2f spacing = shut_lid_[g] ? TexelSpacing(head, b, shut, g) : surface.spacing[g];
       if (shut_lid_[g] && spacing.y() > 0) {
         const float edge = kLidEdgeClearance * shut_edge_distance_[g] / spacing.y();
         paint.scale_factor.y() = std::min(paint.scale_factor.y(), std::max(edge, kShutLidMinFactor));

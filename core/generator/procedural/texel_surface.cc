@@ -54,6 +54,11 @@ TexelSurface ComputeTexelSurface(const HeadModel& head, const UvBindings& b, con
   return s;
 }
 
+Vec2f TexelSpacing(const HeadModel& head, const UvBindings& b, const Points3f& v, int g) {
+  const Eigen::Matrix<float, 3, 2> j = FaceUvJacobian(head, v, b.face[g]);
+  return Vec2f(j.col(0).norm(), j.col(1).norm()) / static_cast<float>(b.resolution);
+}
+
 void UseTriangleFrames(const HeadModel& head, const UvBindings& b, const Points3f& v, const std::vector<bool>& which,
                        TexelSurface& s) {
   for (int g = 0; g < b.size(); ++g) {

@@ -25,6 +25,9 @@ Eigen::Matrix<float, 3, 2> FaceUvJacobian(const HeadModel& head, const Points3f&
 
 TexelSurface ComputeTexelSurface(const HeadModel& head, const UvBindings& bindings, const Points3f& v);
 
+// One texel's spacing (TexelSurface::spacing) on the mesh with vertex positions `v`.
+Vec2f TexelSpacing(const HeadModel& head, const UvBindings& bindings, const Points3f& v, int g);
+
 // The normal and tangent of the texels `which` [G] replaced by their triangle's own (the normal
 // on the side of the interpolated one): where a fold makes the interpolated normals lean, as on
 // the folded lid skin (shut_lids.h), its Gaussians still lie in the surface.
