@@ -155,7 +155,9 @@ TEST(EyeAperture, ShrinksAsRenderedEyelidsClose) {
       EXPECT_LT(read[k], previous - 0.01) << seed << " step " << k;
       previous = read[k];
     }
-    if (!std::isnan(read[3])) EXPECT_LT(read[3], 0.5 * read[0]) << seed;
+    if (!std::isnan(read[3])) {
+      EXPECT_LT(read[3], 0.5 * read[0]) << seed;
+    }
   }
   EXPECT_LE(undetected, 1);
 }

@@ -64,14 +64,17 @@ ExpressionCreases::ExpressionCreases(const ProceduralGenerator& generator,
     }
     texels_.push_back(t);
   }
-  shut_lids_ = ShutLidTexels(generator, *identity_, neutral);
-  shade_.assign(texels_.size(), 0.0f);
+  for (auto& [m, lid] : ShutLidTexels(generator, *identity_, neutral)) {
+    texels_[m].shut_lid = static_cast<int>(shut_lids_.size());
+    shut_lids_.push_back(lid);
+  }
 }
 
 void ExpressionCreases::Generate(const ExpressionInput& input, AttributeMaps& delta) {
   const HeadModel& head = *generator_.rig().head;
   const Points3f& v = input.posed->vertices;
   const float jaw_open = SmoothStep(0.02f, 0.35f, input.jaw_pose[0]);
+  const ActivationConstants& k = generator_.activation();
   ForChunks(input.pool, static_cast<int>(texels_.size()), 2048, [&](int begin, int end) {
     for (int n = begin; n < end; ++n) {
       const Texel& t = texels_[n];
@@ -91,16 +94,14 @@ void ExpressionCreases::Generate(const ExpressionInput& input, AttributeMaps& de
       const float area_ratio = std::abs(raw_ratio - 1.0f) < kStrainDeadZone ? 1.0f : raw_ratio;
       shade += Clamp(0.25f * (area_ratio - 1.0f), -0.07f, 0.05f);
       if (t.cavity) shade += 0.18f * jaw_open;
-      shade_[n] = shade;
       for (int c = 0; c < 3; ++c) d[kAttrColor + c] = shade * t.colour[c] / t.colour_slope[c];
+      if (t.shut_lid >= 0) TurnShutLid(shut_lids_[t.shut_lid], input.eyelids, shade, k, d);
       if (t.mouth && area_ratio > 1.0f) {
         const float grow = 0.35f * std::log(std::min(area_ratio, 2.5f));  // per tangent axis
         for (int c = 0; c < 2; ++c) d[kAttrScale + c] = grow / t.scale_slope[c];
       }
     }
   });
-  const ActivationConstants& k = generator_.activation();
-  for (const auto& [n, lid] : shut_lids_) TurnShutLid(lid, input.eyelids, shade_[n], k, delta.texel(lid.texel));
 }
 
 }  // namespace gaia

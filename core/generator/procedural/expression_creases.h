@@ -36,6 +36,7 @@ class ExpressionCreases : public ExpressionBranch {
     float neutral_area;      // √det(JᵀJ) on the neutral head
     bool mouth, cavity;
     int first_crease, crease_count;
+    int shut_lid = -1;       // index into shut_lids_, or −1
   };
 
   const ProceduralGenerator& generator_;
@@ -43,8 +44,7 @@ class ExpressionCreases : public ExpressionBranch {
   float depth_;                         // crease depth, from the identity's age
   std::vector<Texel> texels_;
   std::vector<Crease> creases_;
-  std::vector<std::pair<int, ShutLidTexel>> shut_lids_;  // (index into texels_, the lid texel)
-  std::vector<float> shade_;                             // [texels_] this frame's relative colour change
+  std::vector<ShutLidTexel> shut_lids_;
 };
 
 }  // namespace gaia

@@ -10,21 +10,11 @@
 namespace gaia {
 namespace {
 
-// (tangent, bitangent, normal) of a triangle with vertices p and UV-edge inverse `uv_inverse`:
-// the tangent along +u, the normal the triangle's; none where it is degenerate.
-std::optional<Mat3f> TriangleFrame(const std::array<Vec3f, 3>& p, const Eigen::Matrix2f& uv_inverse) {
+// The frame of a triangle with vertices p (TriangleFrame, texel_surface.h).
+std::optional<Mat3f> CornerFrame(const std::array<Vec3f, 3>& p, const Eigen::Matrix2f& uv_inverse) {
   Eigen::Matrix<float, 3, 2> e3;
   e3 << p[1] - p[0], p[2] - p[0];
-  const Eigen::Matrix<float, 3, 2> j = e3 * uv_inverse;
-  Vec3f n = e3.col(0).cross(e3.col(1));
-  if (!(n.norm() > 1e-12f)) return std::nullopt;
-  n.normalize();
-  Vec3f t = j.col(0) - n * n.dot(j.col(0));
-  if (!(t.norm() > 1e-12f)) return std::nullopt;
-  t.normalize();
-  Mat3f frame;
-  frame << t, n.cross(t), n;
-  return frame;
+  return TriangleFrame(e3 * uv_inverse);
 }
 
 }  // namespace
@@ -36,13 +26,10 @@ std::vector<std::pair<int, ShutLidTexel>> ShutLidTexels(const ProceduralGenerato
   if (!head.has_eyelids()) return out;
   const UvBindings& b = *generator.rig().map_bindings;
   const std::vector<int>& mask = generator.mask_gaussians();
-  TexelSurface open = ComputeTexelSurface(head, b, neutral);
-  UseTriangleFrames(head, b, neutral, generator.shut_lid(), open);  // as painted (procedural_generator.cc)
   for (size_t m = 0; m < mask.size(); ++m) {
     const int g = mask[m];
     if (!generator.shut_lid()[g]) continue;
     ShutLidTexel lid;
-    lid.texel = b.texel[g];
     const int face = b.face[g];
     float left = 0, right = 0;
     for (int k = 0; k < 3; ++k) {
@@ -63,17 +50,20 @@ std::vector<std::pair<int, ShutLidTexel>> ShutLidTexels(const ProceduralGenerato
     }
     if (std::abs(e2.determinant()) < 1e-12f) continue;
     lid.uv_inverse = e2.inverse();
-    const std::optional<Mat3f> frame = TriangleFrame(lid.corner, lid.uv_inverse);
+    const std::optional<Mat3f> frame = CornerFrame(lid.corner, lid.uv_inverse);
     if (!frame) continue;
     lid.open_frame = *frame;
-    const float* a = identity.maps.texel(lid.texel);
+    const float* a = identity.maps.texel(b.texel[g]);
     for (int c = 0; c < 3; ++c) lid.rotation[c] = a[kAttrRotation + c];
     for (int c = 0; c < kAttrColorChannels; ++c) lid.colour[c] = a[kAttrColor + c];
+    // The normal the texel was painted and lit with: its Gaussian's third axis (WriteRaw).
+    const Eigen::Vector4f q = ActivateRotation(lid.rotation.data(), generator.activation());
+    const Vec3f painted = Eigen::Quaternionf(q[0], q[1], q[2], q[3]).toRotationMatrix().col(2);
     lid.open_occlusion = generator.occlusion()[g];
     lid.shut_occlusion = generator.shut_occlusion()[g];
-    lid.open_light = BakedLight(open.normal[g]) * lid.open_occlusion;
-    // The painted normal lies on the side of the interpolated one: orient the frame's alike.
-    lid.flipped = lid.open_frame.col(2).dot(open.normal[g]) < 0;
+    lid.open_light = BakedLight(painted) * lid.open_occlusion;
+    // Orient the triangle's frame to the painted normal's side.
+    lid.flipped = lid.open_frame.col(2).dot(painted) < 0;
     if (lid.flipped) lid.open_frame.col(1) *= -1, lid.open_frame.col(2) *= -1;
     out.emplace_back(static_cast<int>(m), lid);
   }
@@ -86,7 +76,7 @@ void TurnShutLid(const ShutLidTexel& lid, const std::array<float, 2>& eyelids, f
   if (e == 0.0f) return;
   std::array<Vec3f, 3> now;
   for (int i = 0; i < 3; ++i) now[i] = lid.corner[i] + e * lid.closing[i];
-  std::optional<Mat3f> frame = TriangleFrame(now, lid.uv_inverse);
+  std::optional<Mat3f> frame = CornerFrame(now, lid.uv_inverse);
   if (!frame) return;
   if (lid.flipped) frame->col(1) *= -1, frame->col(2) *= -1;
   const Mat3f turn = *frame * lid.open_frame.transpose();

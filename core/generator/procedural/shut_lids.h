@@ -22,7 +22,6 @@
 namespace gaia {
 
 struct ShutLidTexel {
-  int texel = 0;                     // map texel
   int eye = 0;                       // whose closure moves it: 0 left (l_eyelid), 1 right
   std::array<Vec3f, 3> corner{};     // its triangle's vertices on the open β-shaped head
   std::array<Vec3f, 3> closing{};    // their displacement at closure 1

@@ -59,17 +59,26 @@ Vec2f TexelSpacing(const HeadModel& head, const UvBindings& b, const Points3f& v
   return Vec2f(j.col(0).norm(), j.col(1).norm()) / static_cast<float>(b.resolution);
 }
 
+std::optional<Mat3f> TriangleFrame(const Eigen::Matrix<float, 3, 2>& j) {
+  Vec3f n = j.col(0).cross(j.col(1));
+  if (!(n.norm() > 1e-12f)) return std::nullopt;
+  n.normalize();
+  Vec3f t = j.col(0) - n * n.dot(j.col(0));
+  if (!(t.norm() > 1e-9f)) return std::nullopt;
+  t.normalize();
+  Mat3f frame;
+  frame << t, n.cross(t), n;
+  return frame;
+}
+
 void UseTriangleFrames(const HeadModel& head, const UvBindings& b, const Points3f& v, const std::vector<bool>& which,
                        TexelSurface& s) {
   for (int g = 0; g < b.size(); ++g) {
     if (!which[g]) continue;
-    const Eigen::Matrix<float, 3, 2> j = FaceUvJacobian(head, v, b.face[g]);
-    Vec3f n = j.col(0).cross(j.col(1));
-    const Vec3f t = j.col(0) - n.normalized() * n.normalized().dot(j.col(0));
-    if (!(n.norm() > 1e-12f) || !(t.norm() > 1e-9f)) continue;
-    n.normalize();
-    s.normal[g] = n.dot(s.normal[g]) < 0 ? -n : n;
-    s.tangent[g] = t.normalized();
+    const std::optional<Mat3f> frame = TriangleFrame(FaceUvJacobian(head, v, b.face[g]));
+    if (!frame) continue;
+    s.normal[g] = frame->col(2).dot(s.normal[g]) < 0 ? Vec3f(-frame->col(2)) : Vec3f(frame->col(2));
+    s.tangent[g] = frame->col(0);
   }
 }
 

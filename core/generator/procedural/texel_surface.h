@@ -7,6 +7,7 @@
 // Gaussians from it.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/head/head_model.h"
@@ -27,6 +28,10 @@ TexelSurface ComputeTexelSurface(const HeadModel& head, const UvBindings& bindin
 
 // One texel's spacing (TexelSurface::spacing) on the mesh with vertex positions `v`.
 Vec2f TexelSpacing(const HeadModel& head, const UvBindings& bindings, const Points3f& v, int g);
+
+// (tangent along +u, bitangent, normal ∝ ∂p/∂u × ∂p/∂v) of a triangle with UV Jacobian `j`;
+// none where it is degenerate.
+std::optional<Mat3f> TriangleFrame(const Eigen::Matrix<float, 3, 2>& j);
 
 // The normal and tangent of the texels `which` [G] replaced by their triangle's own (the normal
 // on the side of the interpolated one): where a fold makes the interpolated normals lean, as on
