@@ -78,23 +78,29 @@ void TurnShutLid(const ShutLidTexel& lid, const std::array<float, 2>& eyelids, f
   for (int i = 0; i < 3; ++i) now[i] = lid.corner[i] + e * lid.closing[i];
   std::optional<Mat3f> frame = CornerFrame(now, lid.uv_inverse);
   if (!frame) return;
+  // The skin's outer side now: its triangle's own normal (the mesh winds outward). A flipped
+  // triangle lies folded over in the open lid, painted with the fold's outer normal; it unfolds as
+  // the lid closes, so its turned frame faces into the eye and must not light it.
+  const Vec3f outer = frame->col(2);
   if (lid.flipped) frame->col(1) *= -1, frame->col(2) *= -1;
   const Mat3f turn = *frame * lid.open_frame.transpose();
   const Eigen::Vector4f q0 = ActivateRotation(lid.rotation.data(), k);
   const Eigen::Quaternionf q = Eigen::Quaternionf(turn) * Eigen::Quaternionf(q0[0], q0[1], q0[2], q0[3]);
   const Vec3f rotation = InverseRotation(q, k);
   for (int c = 0; c < 3; ++c) delta[kAttrRotation + c] = rotation[c] - lid.rotation[c];
-  // Relit: the DC's display colour and band 1 scaled by the gain, band 1 (a vector along the
-  // painted normal, procedural_generator.cc) turned with the Gaussian.
+  // Relit by the outer normal: the DC's display colour and band 1 scaled by the gain, band 1 (a
+  // vector along the painted normal, procedural_generator.cc) laid along the outer normal.
   const float occlusion = lid.open_occlusion + e * (lid.shut_occlusion - lid.open_occlusion);
-  const float relight = lid.open_light > 0 ? BakedLight(frame->col(2)) * occlusion / lid.open_light : 1.0f;
+  const float relight = lid.open_light > 0 ? BakedLight(outer) * occlusion / lid.open_light : 1.0f;
   const float gain = (1.0f + shade) * relight;
   float sh[kAttrColorChannels];
   ActivateColor(lid.colour.data(), sh, k);
   for (int c = 0; c < 3; ++c) {
     delta[kAttrColor + c] = InverseColorDc(gain * (kShC0 * sh[c] + 0.5f), k) - lid.colour[c];
-    // (x, y, z) of the band-1 vector from its (y, −z, x) coefficients, turned.
-    const Vec3f band1 = gain * (turn * Vec3f(sh[9 + c], sh[3 + c], -sh[6 + c]));
+    // (x, y, z) of the band-1 vector from its (y, −z, x) coefficients: painted along the painted
+    // normal (WriteRaw), now along the outer normal.
+    const float along = Vec3f(sh[9 + c], sh[3 + c], -sh[6 + c]).dot(lid.open_frame.col(2));
+    const Vec3f band1 = gain * along * outer;
     const float turned[3] = {band1.y(), -band1.z(), band1.x()};
     for (int b = 0; b < 3; ++b) {
       delta[kAttrColor + 3 * (b + 1) + c] = InverseColorCoefficient(turned[b], k) - lid.colour[3 * (b + 1) + c];

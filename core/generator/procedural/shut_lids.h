@@ -7,8 +7,10 @@
 // sizes them by the shut surface's texel spacing; open, that axis lies hidden in depth). Per
 // frame each is turned by the rotation of its triangle's frame from the open lid to this frame's
 // lid, V + e·L on the β-shaped head (rotation offsets are allowed outside the mouth, Sec. 3.4),
-// and relit: the baked light of its triangle's normal now, with the cavity occlusion going from
-// the fold's to the shut lid's by the closure e, over the light it was painted with. A shut lid is
+// and relit: the baked light of its triangle's own normal now (the mesh winds outward; a
+// triangle that lies folded over in the open lid faces out once it unfolds), with the cavity
+// occlusion going from the fold's to the shut lid's by the closure e, over the light it was
+// painted with, and SH band 1 laid along that normal. A shut lid is
 // then a smooth surface in the light, not a stack of edge-on plates in the fold's shadow that
 // shows the eye through its gaps.
 #pragma once

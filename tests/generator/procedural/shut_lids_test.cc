@@ -7,9 +7,20 @@
 // 0.65, 0.16, 0.31, 4.6 %, mean ≤ 0.44 %; generator v5's shut lids (the folded skin edge-on, gaps
 // between its rows) let through 97–99.5 % at worst and 49–63 % on average. Open, the eye is seen
 // (mean T 0.74–0.86 > 0.5): the control that the rays go through the eye.
+//
+// Shut, the lid is also lit as one surface facing out: the colour seen from the front (the
+// Gaussians alpha-composited along the same rays, each one's SH at the view direction), over the
+// lid skin 1–3.5 mm above the shaped eye's centre (above the lash line, 1.5 mm below it at the
+// middle and rising with the eye's tilt), is
+// nowhere darker than 0.8 × that eye's median. Measured (2026-12-25, seeds 100, 107, 111, 112): darkest 0.94–0.98 of the
+// median; before the shut lid took its triangle's outer normal for its light, the triangles that
+// lie folded over in the open lid were lit from inside the eye and drew a dark arc over the iris
+// (0.64–0.87 of the median, 7 of the 8 eyes below 0.8).
+#include <algorithm>
 #include <cmath>
 
 #include "core/head/procedural_head.h"
+#include "core/render/sh.h"
 #include "gtest/gtest.h"
 #include "tests/avatar/avatar_test_support.h"
 
@@ -46,6 +57,21 @@ double Transmittance(const GaussianCloud& cloud, const std::vector<int>& near, f
     t *= 1.0 - std::min(alpha, 0.99);
   }
   return t;
+}
+
+// Colour seen from the front (+z) at (x, y): the Gaussians `near`, front to back.
+Vec3f FrontColour(const GaussianCloud& cloud, std::vector<int> near, float x, float y) {
+  std::sort(near.begin(), near.end(), [&](int a, int b) { return PositionOf(cloud, a).z() > PositionOf(cloud, b).z(); });
+  Vec3f colour = Vec3f::Zero();
+  double t = 1.0;
+  for (int g : near) {
+    const Vec3f p = PositionOf(cloud, g);
+    if (std::abs(p.x() - x) > 0.01f || std::abs(p.y() - y) > 0.01f) continue;
+    const double alpha = std::min(1.0 - Transmittance(cloud, {g}, x, y), 0.99);
+    colour += static_cast<float>(alpha * t) * ShColor(cloud.sh_of(g), cloud.sh_degree, Vec3f(0, 0, -1)).cwiseMax(0.0f);
+    t *= 1.0 - alpha;
+  }
+  return colour;
 }
 
 struct EyeLight {
@@ -91,6 +117,46 @@ TEST(ShutLids, HideTheEyeWhenShut) {
     EXPECT_LE(shut.worst, 0.1) << seed;
     EXPECT_LE(shut.mean, 0.01) << seed;
     EXPECT_GT(open.mean, 0.5) << seed;
+  }
+}
+
+TEST(ShutLids, LitAsOneSurfaceWhenShut) {
+  for (uint64_t seed : {100, 107, 111, 112}) {
+    const TestPipeline p = MakePipeline(ProceduralHeadShared(), 256, seed, 2, {});
+    const std::vector<TexelPart>& part = p.generator->regions().part;
+    std::vector<bool> skin(part.size());
+    for (size_t g = 0; g < part.size(); ++g) {
+      skin[g] = part[g] != TexelPart::kLeftEyeball && part[g] != TexelPart::kRightEyeball;
+    }
+    FlameParams frame;
+    frame.eyelids = {1.0f, 1.0f};
+    auto avatar = p.NewAvatar();
+    const GaussianCloud& cloud = avatar->Animate(frame);
+    for (TexelPart eyeball : {TexelPart::kLeftEyeball, TexelPart::kRightEyeball}) {
+      // The shaped eye's centre: its eyeball Gaussians' mean (the drawn β moves the eyes).
+      Vec3f eye = Vec3f::Zero();
+      int n = 0;
+      for (size_t g = 0; g < part.size(); ++g) {
+        if (part[g] == eyeball) eye += PositionOf(cloud, static_cast<int>(g)), ++n;
+      }
+      ASSERT_GT(n, 0);
+      eye /= static_cast<float>(n);
+      const std::vector<int> near = InFrontOf(cloud, skin, eye);
+      std::vector<float> luminance;
+      for (float dx = -0.004f; dx <= 0.004f; dx += 0.0005f) {
+        for (float dy = 0.001f; dy <= 0.0035f; dy += 0.0005f) {
+          luminance.push_back(FrontColour(cloud, near, eye.x() + dx, eye.y() + dy).mean());
+        }
+      }
+      std::vector<float> sorted = luminance;
+      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+      const float median = sorted[sorted.size() / 2];
+      const float darkest = *std::min_element(luminance.begin(), luminance.end());
+      std::printf("seed %d eye x %+.3f: lid luminance median %.3f, darkest %.3f (%.2f)\n", static_cast<int>(seed),
+                  eye.x(), median, darkest, darkest / median);
+      EXPECT_GT(median, 0.05f) << seed;
+      EXPECT_GE(darkest, 0.8f * median) << seed;
+    }
   }
 }
 
