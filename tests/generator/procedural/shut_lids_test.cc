@@ -11,11 +11,11 @@
 // Shut, the lid is also lit as one surface facing out: the colour seen from the front (the
 // Gaussians alpha-composited along the same rays, each one's SH at the view direction), over the
 // lid skin 1–3.5 mm above the shaped eye's centre (above the lash line, 1.5 mm below it at the
-// middle and rising with the eye's tilt), is
-// nowhere darker than 0.8 × that eye's median. Measured (2026-12-25, seeds 100, 107, 111, 112): darkest 0.94–0.98 of the
-// median; before the shut lid took its triangle's outer normal for its light, the triangles that
-// lie folded over in the open lid were lit from inside the eye and drew a dark arc over the iris
-// (0.64–0.87 of the median, 7 of the 8 eyes below 0.8).
+// middle and rising with the eye's tilt), is nowhere darker than 0.8 × that eye's median.
+// Measured (2026-12-25, seeds 100, 107, 111, 112): darkest 0.94–0.98 of the median. Before the
+// shut lid took its triangle's outer normal for its light, the triangles that lie folded over in
+// the open lid were lit from inside the eye and drew a dark arc over the iris: 0.64–0.87 of the
+// median, 7 of the 8 eyes below 0.8.
 #include <algorithm>
 #include <cmath>
 
@@ -74,17 +74,23 @@ Vec3f FrontColour(const GaussianCloud& cloud, std::vector<int> near, float x, fl
   return colour;
 }
 
+// Every Gaussian but the eyeballs'.
+std::vector<bool> SkinMask(const TestPipeline& p) {
+  const std::vector<TexelPart>& part = p.generator->regions().part;
+  std::vector<bool> skin(part.size());
+  for (size_t g = 0; g < part.size(); ++g) {
+    skin[g] = part[g] != TexelPart::kLeftEyeball && part[g] != TexelPart::kRightEyeball;
+  }
+  return skin;
+}
+
 struct EyeLight {
   double worst = 0, mean = 0;
 };
 
 // Over a grid 8 mm wide and 5 mm high about each eye centre (the iris and the sclera beside it).
 EyeLight LightThroughTheLids(const TestPipeline& p, float closure) {
-  const std::vector<TexelPart>& part = p.generator->regions().part;
-  std::vector<bool> skin(part.size());
-  for (size_t g = 0; g < part.size(); ++g) {
-    skin[g] = part[g] != TexelPart::kLeftEyeball && part[g] != TexelPart::kRightEyeball;
-  }
+  const std::vector<bool> skin = SkinMask(p);
   FlameParams frame;
   frame.eyelids = {closure, closure};
   auto avatar = p.NewAvatar();
@@ -124,10 +130,7 @@ TEST(ShutLids, LitAsOneSurfaceWhenShut) {
   for (uint64_t seed : {100, 107, 111, 112}) {
     const TestPipeline p = MakePipeline(ProceduralHeadShared(), 256, seed, 2, {});
     const std::vector<TexelPart>& part = p.generator->regions().part;
-    std::vector<bool> skin(part.size());
-    for (size_t g = 0; g < part.size(); ++g) {
-      skin[g] = part[g] != TexelPart::kLeftEyeball && part[g] != TexelPart::kRightEyeball;
-    }
+    const std::vector<bool> skin = SkinMask(p);
     FlameParams frame;
     frame.eyelids = {1.0f, 1.0f};
     auto avatar = p.NewAvatar();
