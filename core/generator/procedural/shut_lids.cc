@@ -17,6 +17,19 @@ std::optional<Mat3f> CornerFrame(const std::array<Vec3f, 3>& p, const Eigen::Mat
   return TriangleFrame(e3 * uv_inverse);
 }
 
+// The lid's painted DC display colour and band-1 component along its open normal, which the
+// relight scales and lays along the outer normal each frame.
+void PaintedColour(ShutLidTexel& lid, const ActivationConstants& k) {
+  float sh[kAttrColorChannels];
+  ActivateColor(lid.colour.data(), sh, k);
+  for (int c = 0; c < 3; ++c) {
+    lid.dc[c] = kShC0 * sh[c] + 0.5f;
+    // (x, y, z) of the band-1 vector from its (y, −z, x) coefficients: painted along the painted
+    // normal (WriteRaw).
+    lid.band1_along[c] = Vec3f(sh[9 + c], sh[3 + c], -sh[6 + c]).dot(lid.open_frame.col(2));
+  }
+}
+
 }  // namespace
 
 std::vector<std::pair<int, ShutLidTexel>> ShutLidTexels(const ProceduralGenerator& generator,
@@ -58,13 +71,15 @@ std::vector<std::pair<int, ShutLidTexel>> ShutLidTexels(const ProceduralGenerato
     for (int c = 0; c < kAttrColorChannels; ++c) lid.colour[c] = a[kAttrColor + c];
     // The normal the texel was painted and lit with: its Gaussian's third axis (WriteRaw).
     const Eigen::Vector4f q = ActivateRotation(lid.rotation.data(), generator.activation());
-    const Vec3f painted = Eigen::Quaternionf(q[0], q[1], q[2], q[3]).toRotationMatrix().col(2);
+    lid.painted_rotation = Eigen::Quaternionf(q[0], q[1], q[2], q[3]);
+    const Vec3f painted = lid.painted_rotation.toRotationMatrix().col(2);
     lid.open_occlusion = generator.occlusion()[g];
     lid.shut_occlusion = generator.shut_occlusion()[g];
     lid.open_light = BakedLight(painted) * lid.open_occlusion;
     // Orient the triangle's frame to the painted normal's side.
     lid.flipped = lid.open_frame.col(2).dot(painted) < 0;
     if (lid.flipped) lid.open_frame.col(1) *= -1, lid.open_frame.col(2) *= -1;
+    PaintedColour(lid, generator.activation());
     out.emplace_back(static_cast<int>(m), lid);
   }
   return out;
@@ -84,8 +99,7 @@ void TurnShutLid(const ShutLidTexel& lid, const std::array<float, 2>& eyelids, f
   const Vec3f outer = frame->col(2);
   if (lid.flipped) frame->col(1) *= -1, frame->col(2) *= -1;
   const Mat3f turn = *frame * lid.open_frame.transpose();
-  const Eigen::Vector4f q0 = ActivateRotation(lid.rotation.data(), k);
-  const Eigen::Quaternionf q = Eigen::Quaternionf(turn) * Eigen::Quaternionf(q0[0], q0[1], q0[2], q0[3]);
+  const Eigen::Quaternionf q = Eigen::Quaternionf(turn) * lid.painted_rotation;
   const Vec3f rotation = InverseRotation(q, k);
   for (int c = 0; c < 3; ++c) delta[kAttrRotation + c] = rotation[c] - lid.rotation[c];
   // Relit by the outer normal: the DC's display colour and band 1 scaled by the gain, band 1 (a
@@ -93,14 +107,9 @@ void TurnShutLid(const ShutLidTexel& lid, const std::array<float, 2>& eyelids, f
   const float occlusion = lid.open_occlusion + e * (lid.shut_occlusion - lid.open_occlusion);
   const float relight = lid.open_light > 0 ? BakedLight(outer) * occlusion / lid.open_light : 1.0f;
   const float gain = (1.0f + shade) * relight;
-  float sh[kAttrColorChannels];
-  ActivateColor(lid.colour.data(), sh, k);
   for (int c = 0; c < 3; ++c) {
-    delta[kAttrColor + c] = InverseColorDc(gain * (kShC0 * sh[c] + 0.5f), k) - lid.colour[c];
-    // (x, y, z) of the band-1 vector from its (y, −z, x) coefficients: painted along the painted
-    // normal (WriteRaw), now along the outer normal.
-    const float along = Vec3f(sh[9 + c], sh[3 + c], -sh[6 + c]).dot(lid.open_frame.col(2));
-    const Vec3f band1 = gain * along * outer;
+    delta[kAttrColor + c] = InverseColorDc(gain * lid.dc[c], k) - lid.colour[c];
+    const Vec3f band1 = gain * lid.band1_along[c] * outer;
     const float turned[3] = {band1.y(), -band1.z(), band1.x()};
     for (int b = 0; b < 3; ++b) {
       delta[kAttrColor + 3 * (b + 1) + c] = InverseColorCoefficient(turned[b], k) - lid.colour[3 * (b + 1) + c];

@@ -31,7 +31,10 @@ struct ShutLidTexel {
   Mat3f open_frame;                  // the triangle's frame (tangent, bitangent, normal), open
   bool flipped = false;              // its normal turned to the painted normal's side
   Vec3f rotation{};                  // Ā's raw rotation channels
+  Eigen::Quaternionf painted_rotation;  // their activation
   std::array<float, kAttrColorChannels> colour{};  // Ā's raw colour channels
+  Vec3f dc{};                        // the DC's display colour (kShC0 · c₀ + ½), as painted
+  Vec3f band1_along{};               // band 1's component along the painted normal, per channel
   float open_light = 1;              // BakedLight · occlusion of the open lid (as painted)
   float open_occlusion = 1, shut_occlusion = 1;
 };
