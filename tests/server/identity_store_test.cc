@@ -50,8 +50,8 @@ TEST(IdentityId, IsPinned) {
   // differs there, and the pin holds for release (NDEBUG) builds.
   const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
 #ifdef NDEBUG
-  EXPECT_EQ(fp, "ae828e3f5df68cb16745c54a7300b1ec4fc3cdcb2e1dd1b99f60440d9b16f5e6");
-  EXPECT_EQ(IdentityId(fp, spec), "b84dcc7b85371b0e99ded5605b4022fd6bc1bede5e533e9ed9859e1395c714fc");
+  EXPECT_EQ(fp, "4014fff5189f39228c8415718216e32e31a855d601d24b3651ea6bd62846f824");
+  EXPECT_EQ(IdentityId(fp, spec), "6da112adc9713d4d0118d952825142533d4bc0455f81a94f49e66fd345f8dd0b");
 #endif
 }
 

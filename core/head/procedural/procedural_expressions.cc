@@ -17,9 +17,10 @@ std::vector<BumpTerm> ExpressionTerms(int k) {
       return {Lips(kLipCentre, {0.022, 0.012, 0.02}, {0, 0.0030, 0.0004}, {0, -0.0026, 0.0004}),
               Sym(kLipCorner, {0.008, 0.008, 0.02}, {-0.0015, 0, 0})};
     case kExprSmile:
-      return {Sym(kLipCorner, {0.012, 0.010, 0.025}, {0.0060, 0.0075, -0.0050}),
-              // AU 25: the stretched lips part over the teeth, the upper lip lifted more.
-              Lips(kLipCentre, {0.024, 0.007, 0.02}, {0, 0.0056, -0.0008}, {0, -0.0042, -0.0006}),
+      return {Sym(kLipCorner, {0.012, 0.010, 0.025}, {0.0070, 0.0110, -0.0060}),
+              // AU 25: the stretched lips part over the teeth; the corners rise 6 mm above the lips'
+              // centre, so the lip line curves up (a level line with parted lips reads as neutral).
+              Lips(kLipCentre, {0.024, 0.007, 0.02}, {0, 0.0052, -0.0008}, {0, -0.0050, -0.0006}),
               Sym({0.034, -0.006, 0.080}, {0.014, 0.012, 0.03}, {0.0014, 0.0042, 0.0026}),   // cheeks
               Sym({0.048, 0.012, 0.070}, {0.012, 0.010, 0.03}, {0.0006, 0.0016, 0.0008}),    // malar
               Sym(lower_lid, {0.013, 0.0045, 0.02}, {0, 0.0022, 0.0006})};                    // lower lids
