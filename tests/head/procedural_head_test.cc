@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <tuple>
 
 #include "core/head/head_model_npz.h"
 #include "core/head/lbs.h"
@@ -170,6 +171,55 @@ TEST(ProceduralHead, JawRotationOpensTheMouthAndMovesOnlyJawWeightedVertices) {
   const auto closed_hit = CastRay(Head().v_template, Head().faces, Vec3d(0, -0.047, 0.5), Vec3d(0, 0, -1));
   ASSERT_TRUE(closed_hit.has_value());
   EXPECT_FALSE(InMask("mouth_interior", Head().faces(closed_hit->second, 0)));
+}
+
+// The mouth slit's pairs of copies (upper lip's edge, lower lip's), each with its |x|.
+std::vector<std::tuple<float, int, int>> SlitPairs() {
+  std::vector<std::tuple<float, int, int>> pairs;
+  for (int u : Mask("lips")) {
+    for (int l : Mask("lips")) {
+      if (u < l && Head().v_template.row(u) == Head().v_template.row(l)) {
+        pairs.emplace_back(std::abs(Head().v_template(u, 0)), u, l);
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+// How far the lips part at the slit pair nearest |x| = share × the slit's half-width, relative
+// to their parting at the centre.
+float PartingAt(const Points3f& posed, float share) {
+  const auto pairs = SlitPairs();
+  const float half_width = std::get<0>(pairs.back());
+  auto parting = [&](float x) {
+    const auto it = std::min_element(pairs.begin(), pairs.end(), [&](const auto& a, const auto& b) {
+      return std::abs(std::get<0>(a) - x) < std::abs(std::get<0>(b) - x);
+    });
+    return (posed.row(std::get<1>(*it)) - posed.row(std::get<2>(*it))).norm();
+  };
+  return parting(share * half_width) / parting(0.0f);
+}
+
+TEST(ProceduralHead, AnOpeningJawPartsTheLipsInAnOpeningThatTapersToTheCorners) {
+  // The commissure holds the corners: a jaw opening parts the lips less toward them (the lips'
+  // jaw weights meet at one half there), not a square opening torn to the corners. A smile's
+  // expression still parts them nearly to the corners (its fields split the lips sharply).
+  FlameParams jaw;
+  jaw.jaw_pose = {0.3f, 0, 0};
+  const Points3f open = Pose(jaw);
+  FlameParams smile;
+  smile.expr = {0, 1.1f};
+  const Points3f smiling = Pose(smile);
+  // Measured: jaw 0.79, 0.29, 0.11, 0.01 at shares 0.5, 0.8, 0.9, 1 (a square opening, before:
+  // 0.98 … 0.92); smile 0.57 at the outermost pair.
+  EXPECT_GT(PartingAt(open, 0.5f), 0.6f) << "the opening collapsed away from the corners";
+  EXPECT_LT(PartingAt(open, 0.8f), 0.5f);
+  EXPECT_LT(PartingAt(open, 1.0f), 0.15f) << "the jaw tears the lip corners open";
+  for (float share = 0.5f; share < 1.0f; share += 0.1f) {
+    EXPECT_LE(PartingAt(open, share + 0.1f), PartingAt(open, share) + 1e-6f) << "at " << share;
+  }
+  EXPECT_GT(PartingAt(smiling, 1.0f), 0.4f) << "the smile's parted lips stop short of the corners";
 }
 
 TEST(ProceduralHead, EyeRotationsMoveOnlyTheirEyeball) {

@@ -50,8 +50,8 @@ TEST(IdentityId, IsPinned) {
   // differs there, and the pin holds for release (NDEBUG) builds.
   const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
 #ifdef NDEBUG
-  EXPECT_EQ(fp, "4014fff5189f39228c8415718216e32e31a855d601d24b3651ea6bd62846f824");
-  EXPECT_EQ(IdentityId(fp, spec), "6da112adc9713d4d0118d952825142533d4bc0455f81a94f49e66fd345f8dd0b");
+  EXPECT_EQ(fp, "5f667cf11e8b8df03998b4f73a2e70da9361f15333f17ec3636da5a6afb32e88");
+  EXPECT_EQ(IdentityId(fp, spec), "b608c673c4070dbbcdb8bc35c563923262e414e787043b15626e9fd89c914a06");
 #endif
 }
 

@@ -83,7 +83,7 @@ bool IsEar(const VertexInfo& v) { return v.part == Part::kLeftEar || v.part == P
 Vec3d EarField(int k, const VertexInfo& v, const Vec3d& anchor) {
   if (k == kShapeEarSize) return 0.12 * (v.p - anchor);
   if (k == kShapeEarProtrusion) return {std::copysign(0.2 * std::max(0.0, anchor.z() - v.p.z()), anchor.x()), 0, 0};
-  return ShapeField(k)(anchor, v.jaw);
+  return ShapeField(k)(anchor, v.FieldJaw());
 }
 
 // Expression mask: the front of the face between the hairline and the throat; eyeballs,
@@ -117,7 +117,7 @@ void FillShape(const Mesh& mesh, int n_shape, MatXfR& dirs) {
     for (int i = 0; i < nv; ++i) {
       const VertexInfo& v = mesh.vertices[i];
       const Vec3d anchor = ShapeAnchor(mesh, v);
-      SetRow(dirs, k, i, IsEar(v) ? EarField(k, v, anchor) : field(anchor, v.jaw));
+      SetRow(dirs, k, i, IsEar(v) ? EarField(k, v, anchor) : field(anchor, v.FieldJaw()));
     }
   }
 }
@@ -138,7 +138,7 @@ void FillExpression(const Mesh& mesh, int n_shape, int n_expr, MatXfR& dirs) {
     const std::vector<BumpTerm> terms = ExpressionTerms(k);
     for (int i = 0; i < nv; ++i) {
       const VertexInfo& v = mesh.vertices[i];
-      if (mask[i] != 0.0f) SetRow(dirs, n_shape + k, i, mask[i] * EvaluateTerms(terms, v.p, v.jaw));
+      if (mask[i] != 0.0f) SetRow(dirs, n_shape + k, i, mask[i] * EvaluateTerms(terms, v.p, v.FieldJaw()));
     }
   }
 }

@@ -33,7 +33,7 @@ bool SkinTriangle(const Mesh& mesh, int f) {
 bool OnSide(const Mesh& mesh, int f, Lip lip) {
   if (lip == Lip::kAny) return true;
   double jaw = 0;
-  for (int k = 0; k < 3; ++k) jaw += mesh.vertices[mesh.faces[f][k]].jaw / 3.0;
+  for (int k = 0; k < 3; ++k) jaw += mesh.vertices[mesh.faces[f][k]].FieldJaw() / 3.0;
   return (jaw >= 0.5) == (lip == Lip::kLower);
 }
 

@@ -60,6 +60,11 @@ struct VertexInfo {
   Vec3d lid_closed = Vec3d::Zero();  // position with the eyelid closed (lid vertices only)
   int lid_eye = -1;                  // 0 left (+x), 1 right, −1 not an eyelid vertex
   double jaw = 0.0;                  // LBS weight of the jaw joint
+  // The weight the displacement fields part the lips by (displacement_field.h) where it differs
+  // from the jaw's: on the mouth slit the lips split sharply to the corners (0 upper, 1 lower),
+  // and the cavity behind them follows; −1 elsewhere.
+  double lip_split = -1.0;
+  double FieldJaw() const { return lip_split >= 0.0 ? lip_split : jaw; }
   double front = 0.0;                // 1 on the front of the face, 0 at the sides and back
 };
 

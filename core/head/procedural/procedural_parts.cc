@@ -137,6 +137,7 @@ void BuildCavity(Mesh& mesh) {
                     rim.p.z() - kDepth * t);
         const double angular = SmoothStep(0.3, -0.3, std::sin(theta));
         v.jaw = rim.jaw + (angular - rim.jaw) * std::min(1.0, 2 * t);
+        v.lip_split = rim.FieldJaw() + (angular - rim.FieldJaw()) * std::min(1.0, 2 * t);
         v.front = rim.front;
         loop[k][i] = mesh.AddVertex(v);
       }

@@ -99,12 +99,15 @@ void FoldEyelid(VertexInfo& v, double y, bool below_slit, const Mesh& mesh) {
   }
 }
 
-// Jaw weight: 1 below the mouth slit (sharp between the lips, soft at the cheeks), fading
-// under the chin toward the throat and toward the ears.
+// Jaw weight: 1 below the mouth slit (sharp between the lips, meeting at ½ toward the corners,
+// soft at the cheeks), fading under the chin toward the throat and toward the ears.
 double SkinJawWeight(double x, double y, double lambda, bool on_mouth_slit, bool below_slit) {
   double vertical;
   if (on_mouth_slit) {
-    vertical = below_slit ? 1.0 : 0.0;
+    // Toward the commissure the two lips' weights meet at ½, so an opening jaw parts the lips
+    // in an opening that tapers to the corners instead of tearing them open square.
+    const double corner = SmoothStep(kMouthHalfWidth - 0.016, kMouthHalfWidth, std::abs(x));
+    vertical = below_slit ? 1.0 - 0.5 * corner : 0.5 * corner;
   } else {
     const double m = 1.0 - SmoothStep(kMouthHalfWidth - 0.004, kMouthHalfWidth + 0.012, std::abs(x));
     const double band = 0.0005 + (1.0 - m) * 0.010;
@@ -136,6 +139,7 @@ void AddGridVertices(Mesh& mesh, Grid& g) {
         if (below && !g.slit[r][c]) break;
         VertexInfo copy = v;
         copy.jaw = SkinJawWeight(x, y, lambda, mouth_slit, below);
+        if (mouth_slit) copy.lip_split = below ? 1.0 : 0.0;
         FoldEyelid(copy, y, below || (y < kEyeCutY), mesh);
         (below ? g.lower : g.upper)[r][c] = mesh.AddVertex(copy);
       }
