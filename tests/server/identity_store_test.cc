@@ -50,8 +50,8 @@ TEST(IdentityId, IsPinned) {
   // differs there, and the pin holds for release (NDEBUG) builds.
   const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
 #ifdef NDEBUG
-  EXPECT_EQ(fp, "5f667cf11e8b8df03998b4f73a2e70da9361f15333f17ec3636da5a6afb32e88");
-  EXPECT_EQ(IdentityId(fp, spec), "b608c673c4070dbbcdb8bc35c563923262e414e787043b15626e9fd89c914a06");
+  EXPECT_EQ(fp, "e57ee17208b90e1e1c6ffe6d28692da49cc4876e4c25d606ff2ff5d1eaa1e04e");
+  EXPECT_EQ(IdentityId(fp, spec), "e468b611a57cf41fa31c1affcd940aa4cf210643dbac857ff1dffecc1edd3e29");
 #endif
 }
 

@@ -3,7 +3,8 @@
 // they stand for: the smile is a Duchenne smile (AU 6 + 12: lip corners up and back, the upper
 // lip lifted off the teeth, the cheeks raised, the lower lids pushed up), the brow raise lifts
 // the upper lids with the brows (AU 1 + 2 + 5: the eyes widen), the frown lowers the corners and
-// raises the chin (AU 15 + 17), the furrow lowers and draws the inner brows (AU 4).
+// raises the chin (AU 15 + 17), the furrow lowers and draws the inner brows and tightens the
+// lower lids (AU 4 + 7).
 #include "core/head/procedural/displacement_field.h"
 #include "core/head/procedural_head.h"
 
@@ -33,8 +34,9 @@ std::vector<BumpTerm> ExpressionTerms(int k) {
               One({0, 0.072, 0.080}, {0.045, 0.016, 0.03}, {0, 0.0024, 0}),                  // forehead
               Sym(upper_lid, {0.014, 0.0040, 0.02}, {0, 0.0012, 0.0004})};                    // upper lids
     case kExprBrowFurrow:
-      return {Sym({0.014, 0.048, 0.085}, {0.010, 0.008, 0.02}, {-0.0022, -0.0032, 0.0010}),
-              Sym(upper_lid + Vec3d(-0.004, 0, 0), {0.010, 0.0035, 0.02}, {0, -0.0007, 0})};
+      return {Sym({0.014, 0.048, 0.085}, {0.010, 0.008, 0.02}, {-0.0026, -0.0045, 0.0011}),
+              Sym(upper_lid + Vec3d(-0.004, 0, 0), {0.010, 0.0035, 0.02}, {0, -0.0007, 0}),
+              Sym(lower_lid, {0.013, 0.0045, 0.02}, {0, 0.0015, 0.0004})};
     case kExprPucker:
       return {Lips(kLipCentre, {0.018, 0.011, 0.02}, {0, -0.001, 0.006}, {0, 0.001, 0.006}),
               Sym(kLipCorner, {0.008, 0.008, 0.02}, {-0.006, 0, 0.002})};
