@@ -139,40 +139,6 @@ TEST(ProceduralHead, NeutralParametersReturnTheTemplate) {
   EXPECT_LT((PoseHeadReference(Head(), FlameParams()).vertices - Head().v_template).cwiseAbs().maxCoeff(), 1e-6f);
 }
 
-TEST(ProceduralHead, JawRotationOpensTheMouthAndMovesOnlyJawWeightedVertices) {
-  FlameParams p;
-  p.jaw_pose = {0.3f, 0, 0};
-  const Points3f open = Pose(p);
-  int moved = 0;
-  for (int v = 0; v < Head().num_vertices(); ++v) {
-    const float d = (open.row(v) - Head().v_template.row(v)).norm();
-    if (Head().weights(v, kJawJoint) == 0.0f) {
-      ASSERT_LT(d, 1e-6f) << "vertex " << v << " has no jaw weight but moved";
-    } else if (Head().weights(v, kJawJoint) > 0.5f) {
-      EXPECT_GT(d, 1e-4f) << "jaw vertex " << v << " did not move";
-      ++moved;
-    }
-  }
-  EXPECT_GT(moved, 300);
-  // The two copies of each mouth-slit vertex (upper lip / lower lip) start together and part.
-  double widest = 0.0;
-  for (int u : Mask("lips")) {
-    for (int l : Mask("lips")) {
-      if (u < l && Head().v_template.row(u) == Head().v_template.row(l)) {
-        widest = std::max(widest, static_cast<double>((open.row(u) - open.row(l)).norm()));
-      }
-    }
-  }
-  EXPECT_GT(widest, 0.02) << "the lips should part by more than 2 cm at jaw 0.3 rad";
-  // And rays through the mouth now reach the mouth interior.
-  const auto hit = CastRay(open, Head().faces, Vec3d(0, -0.047, 0.5), Vec3d(0, 0, -1));
-  ASSERT_TRUE(hit.has_value());
-  EXPECT_TRUE(InMask("mouth_interior", Head().faces(hit->second, 0)));
-  const auto closed_hit = CastRay(Head().v_template, Head().faces, Vec3d(0, -0.047, 0.5), Vec3d(0, 0, -1));
-  ASSERT_TRUE(closed_hit.has_value());
-  EXPECT_FALSE(InMask("mouth_interior", Head().faces(closed_hit->second, 0)));
-}
-
 // The mouth slit's pairs of copies (upper lip's edge, lower lip's), each with its |x|.
 std::vector<std::tuple<float, int, int>> SlitPairs() {
   std::vector<std::tuple<float, int, int>> pairs;
@@ -199,6 +165,36 @@ float PartingAt(const Points3f& posed, float share) {
     return (posed.row(std::get<1>(*it)) - posed.row(std::get<2>(*it))).norm();
   };
   return parting(share * half_width) / parting(0.0f);
+}
+
+TEST(ProceduralHead, JawRotationOpensTheMouthAndMovesOnlyJawWeightedVertices) {
+  FlameParams p;
+  p.jaw_pose = {0.3f, 0, 0};
+  const Points3f open = Pose(p);
+  int moved = 0;
+  for (int v = 0; v < Head().num_vertices(); ++v) {
+    const float d = (open.row(v) - Head().v_template.row(v)).norm();
+    if (Head().weights(v, kJawJoint) == 0.0f) {
+      ASSERT_LT(d, 1e-6f) << "vertex " << v << " has no jaw weight but moved";
+    } else if (Head().weights(v, kJawJoint) > 0.5f) {
+      EXPECT_GT(d, 1e-4f) << "jaw vertex " << v << " did not move";
+      ++moved;
+    }
+  }
+  EXPECT_GT(moved, 300);
+  // The two copies of each mouth-slit vertex (upper lip / lower lip) start together and part.
+  double widest = 0.0;
+  for (const auto& [x, u, l] : SlitPairs()) {
+    widest = std::max(widest, static_cast<double>((open.row(u) - open.row(l)).norm()));
+  }
+  EXPECT_GT(widest, 0.02) << "the lips should part by more than 2 cm at jaw 0.3 rad";
+  // And rays through the mouth now reach the mouth interior.
+  const auto hit = CastRay(open, Head().faces, Vec3d(0, -0.047, 0.5), Vec3d(0, 0, -1));
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_TRUE(InMask("mouth_interior", Head().faces(hit->second, 0)));
+  const auto closed_hit = CastRay(Head().v_template, Head().faces, Vec3d(0, -0.047, 0.5), Vec3d(0, 0, -1));
+  ASSERT_TRUE(closed_hit.has_value());
+  EXPECT_FALSE(InMask("mouth_interior", Head().faces(closed_hit->second, 0)));
 }
 
 TEST(ProceduralHead, AnOpeningJawPartsTheLipsInAnOpeningThatTapersToTheCorners) {
