@@ -136,8 +136,9 @@ void BuildCavity(Mesh& mesh) {
                     rim.p.y() + (centre_y + kHalfHeight * std::sin(theta) - rim.p.y()) * grow,
                     rim.p.z() - kDepth * t);
         const double angular = SmoothStep(0.3, -0.3, std::sin(theta));
-        v.jaw = rim.jaw + (angular - rim.jaw) * std::min(1.0, 2 * t);
-        v.lip_split = rim.FieldJaw() + (angular - rim.FieldJaw()) * std::min(1.0, 2 * t);
+        const double inward = std::min(1.0, 2 * t);
+        v.jaw = Lerp(rim.jaw, angular, inward);
+        v.lip_split = Lerp(rim.FieldJaw(), angular, inward);
         v.front = rim.front;
         loop[k][i] = mesh.AddVertex(v);
       }
