@@ -68,6 +68,11 @@ std::string ModelFingerprint(const HeadModel& head, const std::string& generator
   h.AddArray(head.uv_faces);
   h.AddArray(head.l_eyelid);
   h.AddArray(head.r_eyelid);
+  // The landmark embedding: photo identities are fitted to it (core/photo).
+  h.Add(head.landmarks.face.data(), sizeof(head.landmarks.face));
+  for (const auto* points : {&head.landmarks.bary, &head.landmarks.offset}) {
+    for (const Eigen::Vector3f& p : *points) h.Add(p.data(), 3 * sizeof(float));
+  }
   const int32_t dims[3] = {head.n_shape, head.n_expr, uv_resolution};
   h.Add(dims, sizeof(dims));
   h.Add(head.parents.data(), sizeof(head.parents));

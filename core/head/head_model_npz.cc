@@ -86,7 +86,8 @@ absl::Status CheckKintree(const std::vector<int64_t>& table) {
 }
 
 // FLAME's static landmark embedding: lmk_faces_idx (N,) and lmk_bary_coords (N, 3) with N = 51
-// (iBUG points 17–67) or 68 (all of them).
+// (iBUG points 17–67) or 68 (all of them), and optionally lmk_offsets (N, 3), each point's offset
+// off the surface (landmark_embedding.h; absent: none).
 absl::StatusOr<LandmarkEmbedding> ReadLandmarks(const Npz& npz, int64_t num_faces) {
   LandmarkEmbedding e;
   const bool has_faces = npz.Has("lmk_faces_idx"), has_bary = npz.Has("lmk_bary_coords");
@@ -113,6 +114,13 @@ absl::StatusOr<LandmarkEmbedding> ReadLandmarks(const Npz& npz, int64_t num_face
     e.bary[first + k] = Eigen::Vector3f(bary[3 * k], bary[3 * k + 1], bary[3 * k + 2]);
   }
   RETURN_IF_ERROR(ValidateLandmarkEmbedding(e, static_cast<int>(num_faces), "lmk_bary_coords"));
+  if (npz.Has("lmk_offsets")) {
+    ASSIGN_OR_RETURN(const std::vector<float> offsets, npz.ReadFloats("lmk_offsets", {n, 3}));
+    for (int64_t k = 0; k < n; ++k) {
+      e.offset[first + k] = Eigen::Vector3f(offsets[3 * k], offsets[3 * k + 1], offsets[3 * k + 2]);
+    }
+    RETURN_IF_ERROR(ValidateLandmarkEmbedding(e, static_cast<int>(num_faces), "lmk_offsets"));
+  }
   return e;
 }
 
@@ -126,14 +134,18 @@ absl::Status WriteLandmarks(const LandmarkEmbedding& e, Npz& npz) {
   }
   const int first = all ? 0 : kFirstInnerLandmark;
   std::vector<int32_t> faces;
-  std::vector<float> bary;
+  std::vector<float> bary, offsets;
+  bool any_offset = false;
   for (int i = first; i < kNumLandmarks; ++i) {
     faces.push_back(e.face[i]);
     bary.insert(bary.end(), e.bary[i].data(), e.bary[i].data() + 3);
+    offsets.insert(offsets.end(), e.offset[i].data(), e.offset[i].data() + 3);
+    any_offset |= !e.offset[i].isZero();
   }
   const int64_t n = static_cast<int64_t>(faces.size());
   npz.Set("lmk_faces_idx", MakeNpy({n}, faces.data()));
   npz.Set("lmk_bary_coords", MakeNpy({n, 3}, bary.data()));
+  if (any_offset) npz.Set("lmk_offsets", MakeNpy({n, 3}, offsets.data()));
   return absl::OkStatus();
 }
 

@@ -26,7 +26,17 @@ absl::Status ValidateLandmarkEmbedding(const LandmarkEmbedding& e, int num_faces
       return absl::InvalidArgumentError(absl::StrFormat("%s[%d]: triangle %d is outside [0, %d) (F = %d)", field, i,
                                                         e.face[i], num_faces, num_faces));
     }
-    if (!e.defined(i)) continue;
+    const Eigen::Vector3f& o = e.offset[i];
+    if (!e.defined(i)) {
+      if (!o.isZero()) {
+        return absl::InvalidArgumentError(absl::StrFormat("%s[%d]: an offset on an undefined point", field, i));
+      }
+      continue;
+    }
+    if (!o.allFinite() || o.norm() > kMaxLandmarkOffset) {
+      return absl::InvalidArgumentError(absl::StrFormat("%s[%d]: offset (%g, %g, %g) must be finite and at most %g long",
+                                                        field, i, o.x(), o.y(), o.z(), kMaxLandmarkOffset));
+    }
     const Eigen::Vector3f& b = e.bary[i];
     if (!b.allFinite() || b.minCoeff() < -1e-4f || std::abs(b.sum() - 1.0f) > 1e-4f) {
       return absl::InvalidArgumentError(
@@ -46,6 +56,10 @@ Points3f LandmarkPoints(const LandmarkEmbedding& e, const Faces3i& faces, const 
     }
     Eigen::RowVector3f p = Eigen::RowVector3f::Zero();
     for (int k = 0; k < 3; ++k) p += e.bary[i][k] * vertices.row(faces(e.face[i], k));
+    if (!e.offset[i].isZero()) {
+      auto corner = [&](int k) { return Vec3d(vertices.row(faces(e.face[i], k)).transpose().cast<double>()); };
+      p += (TriangleFrame(corner(0), corner(1), corner(2)) * e.offset[i].cast<double>()).transpose().cast<float>();
+    }
     out.row(i) = p;
   }
   return out;

@@ -5,7 +5,14 @@
 // landmark embedding: `lmk_faces_idx`, `lmk_bary_coords`). Any mesh of the model, posed or not,
 // then has its 68 3D landmarks
 //
-//   L_i = Σ_k b_ik · V[f_i,k]          k = 0, 1, 2 (the corners of triangle f_i)
+//   L_i = Σ_k b_ik · V[f_i,k] + F_i · o_i     k = 0, 1, 2 (the corners a, b, c of triangle f_i)
+//
+// where o_i is an offset off the surface in the triangle's own frame F_i = TriangleFrame(a, b, c),
+// so that it turns with the skin under any pose; zero unless the model says otherwise (FLAME's
+// files carry none; `lmk_offsets` in a model npz). A detector reads some points at a depth other
+// than the skin's: the procedural head measures where face-api reads its brows, eye corners and
+// lips on turned views (core/head/procedural/landmark_detector_offsets.h), and o_i moves those
+// points to the depth whose projection follows the detector as the head turns.
 //
 // iBUG order: 0–16 jaw line (from the image's left, i.e. the subject's right), 17–21 and 22–26
 // the brows (subject's right, then left), 27–30 nose bridge, 31–35 nose base, 36–41 and 42–47
@@ -19,6 +26,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "absl/status/status.h"
 #include "core/util/math.h"
@@ -38,6 +46,12 @@ struct LandmarkEmbedding {
   }();
   // Barycentric coordinates of landmark i on its triangle's corners (faces.row(face[i])).
   std::array<Eigen::Vector3f, kNumLandmarks> bary{};
+  // Offset o_i off the surface in the frame F_i of the point's triangle (model units).
+  std::array<Eigen::Vector3f, kNumLandmarks> offset = [] {
+    std::array<Eigen::Vector3f, kNumLandmarks> o;
+    o.fill(Eigen::Vector3f::Zero());
+    return o;
+  }();
 
   bool defined(int i) const { return face[i] >= 0; }
   int count() const;
@@ -46,14 +60,31 @@ struct LandmarkEmbedding {
   bool inner_only() const;
 };
 
+inline constexpr float kMaxLandmarkOffset = 0.05f;  // |o_i|, model units
+
 // Every defined point has a triangle in [0, num_faces) and finite barycentric coordinates,
-// each ≥ −1e-4 and summing to 1 (±1e-4). INVALID_ARGUMENT names `field`[i] and the limit.
+// each ≥ −1e-4 and summing to 1 (±1e-4), and a finite offset no longer than kMaxLandmarkOffset;
+// undefined points have none. INVALID_ARGUMENT names `field`[i] and the limit.
 absl::Status ValidateLandmarkEmbedding(const LandmarkEmbedding& embedding, int num_faces,
                                        const char* field = "landmarks");
 
+// F = [t u n] (columns) of the triangle (a, b, c): t along b − a, n the unit normal along
+// (b − a) × (c − a), u = n × t. Templated for automatic differentiation (core/photo).
+template <typename T>
+Eigen::Matrix<T, 3, 3> TriangleFrame(const Eigen::Matrix<T, 3, 1>& a, const Eigen::Matrix<T, 3, 1>& b,
+                                     const Eigen::Matrix<T, 3, 1>& c) {
+  using std::sqrt;
+  const Eigen::Matrix<T, 3, 1> t = (b - a) / sqrt((b - a).squaredNorm());
+  const Eigen::Matrix<T, 3, 1> normal = (b - a).cross(c - a);
+  const Eigen::Matrix<T, 3, 1> n = normal / sqrt(normal.squaredNorm());
+  Eigen::Matrix<T, 3, 3> f;
+  f << t, n.cross(t), n;
+  return f;
+}
+
 // [68, 3]: the landmarks on `vertices` (any [V, 3] positions of the model: template, shaped,
-// posed). Rows of points the embedding does not define are NaN. `embedding` must be valid for
-// `faces`, and `faces` for `vertices`.
+// posed), offsets included. Rows of points the embedding does not define are NaN. `embedding`
+// must be valid for `faces`, and `faces` for `vertices`.
 Points3f LandmarkPoints(const LandmarkEmbedding& embedding, const Faces3i& faces,
                         const Points3f& vertices);
 

@@ -13,8 +13,13 @@ Vec2d ProjectPoint(const Camera& camera, const Vec3d& world) {
 }
 
 Vec3d EmbeddedPoint(const LandmarkEmbedding& e, const Faces3i& faces, const Points3f& vertices, int i) {
+  std::array<Vec3d, 3> corner;
   Vec3d p = Vec3d::Zero();
-  for (int k = 0; k < 3; ++k) p += e.bary[i][k] * vertices.row(faces(e.face[i], k)).transpose().cast<double>();
+  for (int k = 0; k < 3; ++k) {
+    corner[k] = vertices.row(faces(e.face[i], k)).transpose().cast<double>();
+    p += e.bary[i][k] * corner[k];
+  }
+  if (!e.offset[i].isZero()) p += TriangleFrame(corner[0], corner[1], corner[2]) * e.offset[i].cast<double>();
   return p;
 }
 
@@ -71,6 +76,7 @@ LandmarkEmbedding JawContour::Rebind(const LandmarkEmbedding& embedding, const P
     out.face[i] = vertex_face_[best_vertex];
     out.bary[i] = Eigen::Vector3f::Zero();
     out.bary[i][vertex_corner_[best_vertex]] = 1.0f;
+    out.offset[i] = Eigen::Vector3f::Zero();  // a silhouette point lies on the skin
   }
   return out;
 }

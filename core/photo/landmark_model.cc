@@ -25,34 +25,48 @@ LandmarkModel::LandmarkModel(const HeadModel& head, const LandmarkEmbedding& emb
     for (int l = 0; l < k_dims; ++l) jaw_joint_.dirs.col(l) += r * BasisAt(head.shapedirs, component_row(l), v);
   }
 
+  // Vertex v's terms, scaled by the barycentric weight b, added to s.
+  auto add_vertex = [&](int v, double b, Skinned& s) {
+    const double bw = b * head.weights(v, kJawJoint);
+    const Vec3d t = head.v_template.row(v).transpose().cast<double>();
+    s.p.constant += b * t;
+    s.q.constant += bw * t;
+    s.w += bw;
+    for (int l = 0; l < k_dims; ++l) {
+      const Vec3d sd = BasisAt(head.shapedirs, component_row(l), v);
+      s.p.dirs.col(l) += b * sd;
+      s.q.dirs.col(l) += bw * sd;
+    }
+    for (int f = 0; f < 9; ++f) {
+      const Vec3d pd = BasisAt(head.posedirs, kJawFeature + f, v);
+      s.p.pose.col(f) += b * pd;
+      s.q.pose.col(f) += bw * pd;
+    }
+    if (head.has_eyelids()) {
+      s.eyelid_left += b * head.l_eyelid.row(v).transpose().cast<double>();
+      s.eyelid_right += b * head.r_eyelid.row(v).transpose().cast<double>();
+    }
+  };
+  auto zero = [&] {
+    Skinned s;
+    s.p.dirs.setZero(3, k_dims);
+    s.q.dirs.setZero(3, k_dims);
+    return s;
+  };
+
   for (int i = 0; i < kNumLandmarks; ++i) {
     Point& pt = points_[i];
-    pt.p.dirs.setZero(3, k_dims);
-    pt.q.dirs.setZero(3, k_dims);
+    pt.blend = zero();
     if (!embedding.defined(i)) continue;
     pt.defined = true;
     for (int corner = 0; corner < 3; ++corner) {
-      const int v = head.faces(embedding.face[i], corner);
-      const double b = embedding.bary[i][corner];
-      const double bw = b * head.weights(v, kJawJoint);
-      const Vec3d t = head.v_template.row(v).transpose().cast<double>();
-      pt.p.constant += b * t;
-      pt.q.constant += bw * t;
-      pt.w += bw;
-      for (int l = 0; l < k_dims; ++l) {
-        const Vec3d s = BasisAt(head.shapedirs, component_row(l), v);
-        pt.p.dirs.col(l) += b * s;
-        pt.q.dirs.col(l) += bw * s;
-      }
-      for (int f = 0; f < 9; ++f) {
-        const Vec3d pd = BasisAt(head.posedirs, kJawFeature + f, v);
-        pt.p.pose.col(f) += b * pd;
-        pt.q.pose.col(f) += bw * pd;
-      }
-      if (head.has_eyelids()) {
-        pt.eyelid_left += b * head.l_eyelid.row(v).transpose().cast<double>();
-        pt.eyelid_right += b * head.r_eyelid.row(v).transpose().cast<double>();
-      }
+      add_vertex(head.faces(embedding.face[i], corner), embedding.bary[i][corner], pt.blend);
+    }
+    if (embedding.offset[i].isZero()) continue;
+    pt.offset = embedding.offset[i].cast<double>();
+    for (int corner = 0; corner < 3; ++corner) {
+      pt.corners.push_back(zero());
+      add_vertex(head.faces(embedding.face[i], corner), 1.0, pt.corners.back());
     }
   }
 }

@@ -13,8 +13,10 @@
 //   L_i        = Σ_k b_ik v_k = P_i + (R₂ − I)(Q_i − w_i J₂) + e_l E^l_i + e_r E^r_i
 //
 // with P_i = Σ_k b_ik x_k, Q_i = Σ_k b_ik W_k2 x_k, w_i = Σ_k b_ik W_k2 (P and Q affine in c and
-// in the 9 jaw features feat = R₂ − I, row-major). Evaluate<T> is templated so that an
-// automatic-differentiation solver (landmark_fit.h) can run it on dual numbers.
+// in the 9 jaw features feat = R₂ − I, row-major), plus, for a point with an offset o_i off the
+// surface (landmark_embedding.h), TriangleFrame(v_0, v_1, v_2)·o_i from its three posed corners.
+// Evaluate<T> is templated so that an automatic-differentiation solver (landmark_fit.h) can run
+// it on dual numbers.
 //
 //   const LandmarkModel model(head, 14, 14);
 //   Eigen::Vector3d p = model.Evaluate<double>(i, beta, psi, jaw, eyelids);   // model units
@@ -51,15 +53,24 @@ class LandmarkModel {
     Eigen::Matrix<double, 3, Eigen::Dynamic> dirs;
     Eigen::Matrix<double, 3, 9> pose = Eigen::Matrix<double, 3, 9>::Zero();
   };
-  struct Point {
-    bool defined = false;
+  // One vertex v_k, or the barycentric blend of a triangle's: x (P or Q's terms), W_k2, E^l, E^r.
+  struct Skinned {
     Affine p, q;
     double w = 0;
     Vec3d eyelid_left = Vec3d::Zero(), eyelid_right = Vec3d::Zero();
   };
+  struct Point {
+    bool defined = false;
+    Skinned blend;                    // Σ_k b_ik v_k
+    std::vector<Skinned> corners;     // v_0, v_1, v_2 where the point has an offset, else empty
+    Vec3d offset = Vec3d::Zero();     // o_i
+  };
 
   template <typename T>
   Eigen::Matrix<T, 3, 1> Apply(const Affine& a, const T* shape, const T* expr, const Eigen::Matrix<T, 3, 3>& d) const;
+  template <typename T>
+  Eigen::Matrix<T, 3, 1> Pose(const Skinned& s, const T* shape, const T* expr, const Eigen::Matrix<T, 3, 3>& d,
+                              const Eigen::Matrix<T, 3, 1>& j2, const T* eyelids) const;
 
   int n_shape_, n_expr_;
   std::array<Point, kNumLandmarks> points_;
@@ -99,9 +110,23 @@ Eigen::Matrix<T, 3, 1> LandmarkModel::Evaluate(int i, const T* shape, const T* e
   const Point& pt = points_[i];
   const Eigen::Matrix<T, 3, 3> d = AxisAngleToMatrix(jaw) - Eigen::Matrix<T, 3, 3>::Identity();
   const Eigen::Matrix<T, 3, 1> j2 = Apply(jaw_joint_, shape, expr, Eigen::Matrix<T, 3, 3>::Zero().eval());
-  const Eigen::Matrix<T, 3, 1> p = Apply(pt.p, shape, expr, d);
-  const Eigen::Matrix<T, 3, 1> q = Apply(pt.q, shape, expr, d);
-  return p + d * (q - T(pt.w) * j2) + pt.eyelid_left.cast<T>() * eyelids[0] + pt.eyelid_right.cast<T>() * eyelids[1];
+  Eigen::Matrix<T, 3, 1> l = Pose(pt.blend, shape, expr, d, j2, eyelids);
+  if (!pt.corners.empty()) {
+    const auto frame = TriangleFrame(Pose(pt.corners[0], shape, expr, d, j2, eyelids),
+                                     Pose(pt.corners[1], shape, expr, d, j2, eyelids),
+                                     Pose(pt.corners[2], shape, expr, d, j2, eyelids));
+    l += frame * pt.offset.cast<T>();
+  }
+  return l;
+}
+
+template <typename T>
+Eigen::Matrix<T, 3, 1> LandmarkModel::Pose(const Skinned& s, const T* shape, const T* expr,
+                                            const Eigen::Matrix<T, 3, 3>& d, const Eigen::Matrix<T, 3, 1>& j2,
+                                            const T* eyelids) const {
+  const Eigen::Matrix<T, 3, 1> p = Apply(s.p, shape, expr, d);
+  const Eigen::Matrix<T, 3, 1> q = Apply(s.q, shape, expr, d);
+  return p + d * (q - T(s.w) * j2) + s.eyelid_left.cast<T>() * eyelids[0] + s.eyelid_right.cast<T>() * eyelids[1];
 }
 
 }  // namespace gaia

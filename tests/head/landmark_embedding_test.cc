@@ -98,10 +98,46 @@ TEST(LandmarkEmbedding, PointsAreTheBarycentricSumsAndNaNWhereUndefined) {
       EXPECT_TRUE(std::isnan(l(i, 0)) && std::isnan(l(i, 1)) && std::isnan(l(i, 2)));
       continue;
     }
-    Vec3d want = Vec3d::Zero();
-    for (int k = 0; k < 3; ++k) want += double(e.bary[i][k]) * v.row(head.faces(e.face[i], k)).transpose().cast<double>();
+    Vec3d want = Vec3d::Zero(), c[3];
+    for (int k = 0; k < 3; ++k) {
+      c[k] = v.row(head.faces(e.face[i], k)).transpose().cast<double>();
+      want += double(e.bary[i][k]) * c[k];
+    }
+    // The offset in the triangle's frame: along the first edge, across it in the plane, along the normal.
+    const Vec3d t = (c[1] - c[0]).normalized(), n = (c[1] - c[0]).cross(c[2] - c[0]).normalized();
+    const Vec3d o = e.offset[i].cast<double>();
+    want += o.x() * t + o.y() * n.cross(t) + o.z() * n;
     EXPECT_LT((P(l, i) - want).norm(), 1e-6) << i;
   }
+}
+
+TEST(LandmarkEmbedding, OffsetsTurnWithTheSkin) {
+  // One triangle in the xy plane: its frame is the world's axes, so the offset is read as it is.
+  Faces3i faces(1, 3);
+  faces << 0, 1, 2;
+  Points3f v(3, 3);
+  v << 0, 0, 0, 2, 0, 0, 0, 1, 0;
+  LandmarkEmbedding e;
+  e.face[20] = 0;
+  e.bary[20] = Eigen::Vector3f(0.5f, 0.25f, 0.25f);
+  e.offset[20] = Eigen::Vector3f(0.001f, 0.002f, 0.003f);
+  ASSERT_TRUE(ValidateLandmarkEmbedding(e, 1).ok());
+  EXPECT_LT((P(LandmarkPoints(e, faces, v), 20) - Vec3d(0.501, 0.252, 0.003)).norm(), 1e-7);
+  // Turned and moved rigidly, the landmark turns and moves with it.
+  const Mat3d r = Eigen::AngleAxisd(0.7, Vec3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  const Vec3d shift(0.1, -0.2, 0.3);
+  Points3f turned(3, 3);
+  for (int k = 0; k < 3; ++k) turned.row(k) = (r * v.row(k).transpose().cast<double>() + shift).transpose().cast<float>();
+  const Vec3d want = r * Vec3d(0.501, 0.252, 0.003) + shift;
+  EXPECT_LT((P(LandmarkPoints(e, faces, turned), 20) - want).norm(), 1e-6);
+  // Too long, not finite, or on an undefined point: named.
+  e.offset[20] = Eigen::Vector3f(0, 0, 2 * kMaxLandmarkOffset);
+  EXPECT_THAT(std::string(ValidateLandmarkEmbedding(e, 1).message()), HasSubstr("landmarks[20]: offset"));
+  e.offset[20] = Eigen::Vector3f(0, NAN, 0);
+  EXPECT_THAT(std::string(ValidateLandmarkEmbedding(e, 1).message()), HasSubstr("landmarks[20]: offset"));
+  e.offset[20].setZero();
+  e.offset[3] = Eigen::Vector3f(0, 0, 0.001f);
+  EXPECT_THAT(std::string(ValidateLandmarkEmbedding(e, 1).message()), HasSubstr("landmarks[3]: an offset on an undefined point"));
 }
 
 TEST(LandmarkEmbedding, ProceduralHeadDefinesAll68) {
@@ -199,15 +235,24 @@ TEST(LandmarkEmbedding, NpzRoundTripKeepsTheEmbedding) {
   absl::StatusOr<HeadModel> loaded = LoadHeadModelNpz(path);
   ASSERT_TRUE(loaded.ok()) << loaded.status();
   EXPECT_EQ(loaded->landmarks.face, ProceduralHead().landmarks.face);
-  for (int i = 0; i < kNumLandmarks; ++i) EXPECT_EQ(loaded->landmarks.bary[i], ProceduralHead().landmarks.bary[i]) << i;
+  for (int i = 0; i < kNumLandmarks; ++i) {
+    EXPECT_EQ(loaded->landmarks.bary[i], ProceduralHead().landmarks.bary[i]) << i;
+    EXPECT_EQ(loaded->landmarks.offset[i], ProceduralHead().landmarks.offset[i]) << i;
+  }
 }
 
-Npz WithLandmarks(const NpyArray& faces, const NpyArray& bary) {
-  absl::StatusOr<Npz> npz = HeadModelToNpz(ProceduralHead());
-  EXPECT_TRUE(npz.ok());
-  npz->Set("lmk_faces_idx", faces);
-  npz->Set("lmk_bary_coords", bary);
-  return *npz;
+// The procedural head's npz with the given landmark arrays (and offsets only if given).
+Npz WithLandmarks(const NpyArray& faces, const NpyArray& bary, const NpyArray* offsets = nullptr) {
+  absl::StatusOr<Npz> head = HeadModelToNpz(ProceduralHead());
+  EXPECT_TRUE(head.ok());
+  Npz npz;
+  for (const std::string& k : head->Keys()) {
+    if (k != "lmk_offsets") npz.Set(k, **head->Get(k));
+  }
+  npz.Set("lmk_faces_idx", faces);
+  npz.Set("lmk_bary_coords", bary);
+  if (offsets != nullptr) npz.Set("lmk_offsets", *offsets);
+  return npz;
 }
 
 TEST(LandmarkEmbedding, FlameStaticEmbeddingFillsTheInnerPoints) {
@@ -255,6 +300,16 @@ TEST(LandmarkEmbedding, MalformedNpzArraysNameTheKey) {
   s = HeadModelFromNpz(WithLandmarks(MakeNpy({kNumLandmarks}, faces.data()), good_bary), "x").status();
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(s.message()), HasSubstr("lmk_faces_idx: index"));
+
+  std::vector<float> offsets(3 * kNumLandmarks, 0.0f);
+  offsets[3 * 9 + 2] = 0.2f;  // 20 cm off the skin
+  const NpyArray far = MakeNpy({kNumLandmarks, 3}, offsets.data());
+  s = HeadModelFromNpz(WithLandmarks(good_faces, good_bary, &far), "x").status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.message()), HasSubstr("lmk_offsets[9]: offset"));
+  const NpyArray short_offsets = MakeNpy({kNumInnerLandmarks, 3}, offsets.data());
+  s = HeadModelFromNpz(WithLandmarks(good_faces, good_bary, &short_offsets), "x").status();
+  EXPECT_THAT(std::string(s.message()), HasSubstr("lmk_offsets: expected shape (68, 3)"));
 
   bary[3 * 5] = 0.9f;
   s = HeadModelFromNpz(WithLandmarks(good_faces, MakeNpy({kNumLandmarks, 3}, bary.data())), "x").status();

@@ -4,7 +4,9 @@
 // landmark on the same pixel when the head moved sideways; a change of depth is dropped.
 // Exactly with the eyes open: SMIRK's eyelid blendshapes are added after skinning (lbs.h), so a
 // turned head's closing lids move in the world's axes, while the fit's landmark model turns them
-// with the head (measured: up to 0.34 px on a 512² image at 20–25° with lids 0.3–0.5 closed).
+// with the head (measured: up to 0.34 px on a 512² image at 20–25° with lids 0.3–0.5 closed; 0.54
+// px since the inner canthi 39 and 42 sit 4.8 mm off the skin (landmark_embedding.h's offsets) on
+// triangles the lid blendshapes tilt).
 // Negative control: the same frame without the root joint's term.
 // The tracker on rendered sequences, through `gaia-client track`, is tests/client/track_command_test.cc.
 #include <algorithm>
@@ -89,7 +91,7 @@ TEST(ReplayFrame, PutsEveryLandmarkWhereTheFitsCameraSawIt) {
     fit.params.eyelids = {0, 0};
     EXPECT_LT(ReplayGap(fit, v, t0), 2e-3) << "yaw " << v.yaw << " pitch " << v.pitch << " roll " << v.roll;  // float LBS
     fit.params.eyelids = {0.3f, 0.5f};
-    EXPECT_LT(ReplayGap(fit, v, t0), 0.5) << "yaw " << v.yaw << " pitch " << v.pitch << " roll " << v.roll << ", lids closing";
+    EXPECT_LT(ReplayGap(fit, v, t0), 0.6) << "yaw " << v.yaw << " pitch " << v.pitch << " roll " << v.roll << ", lids closing";
   }
 }
 

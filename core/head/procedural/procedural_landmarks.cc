@@ -197,14 +197,19 @@ void PlaceJawLine(const Mesh& mesh, LandmarkEmbedding& e) {
 }
 
 // Moves each landmark the detector reads elsewhere (landmark_detector_offsets.h) by its offset:
-// the lid's canthi over the nearest skin, the rest under the shifted frontal position.
+// the lid's canthi over the nearest skin, the rest under the shifted frontal position; then off
+// the skin to the depth the detector reads it at.
 void ShiftToDetector(const Mesh& mesh, LandmarkEmbedding& e) {
   for (int i = 0; i < kNumLandmarks; ++i) {
     const auto [dx, dy] = kDetectorOffset[i];
-    if (dx == 0 && dy == 0) continue;
-    Vec3d p = Vec3d::Zero();
-    for (int k = 0; k < 3; ++k) p += double(e.bary[i][k]) * Corner(mesh, e.face[i], k);
-    Set(e, i, i >= 36 && i <= 47 ? Nearest(mesh, p + Vec3d(dx, dy, 0)) : FrontHit(mesh, p.x() + dx, p.y() + dy));
+    if (dx != 0 || dy != 0) {
+      Vec3d p = Vec3d::Zero();
+      for (int k = 0; k < 3; ++k) p += double(e.bary[i][k]) * Corner(mesh, e.face[i], k);
+      Set(e, i, i >= 36 && i <= 47 ? Nearest(mesh, p + Vec3d(dx, dy, 0)) : FrontHit(mesh, p.x() + dx, p.y() + dy));
+    }
+    if (kDetectorDepth[i] == 0) continue;
+    const Mat3d frame = TriangleFrame(Corner(mesh, e.face[i], 0), Corner(mesh, e.face[i], 1), Corner(mesh, e.face[i], 2));
+    e.offset[i] = (frame.transpose() * Vec3d(0, 0, kDetectorDepth[i])).cast<float>();  // F_i⁻¹ = F_iᵀ
   }
 }
 
