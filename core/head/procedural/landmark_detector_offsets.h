@@ -52,9 +52,9 @@ inline constexpr std::array<std::array<double, 2>, 68> kDetectorOffset = {{
 // behind. Kept on the skin (0), as for the offsets above: the jaw line (a silhouette,
 // jaw_contour.h), the lid margins (they must meet when the eyelids close) and the mouth corners
 // and inner lips (on the slit, which the jaw parts: their triangles turn with it). With the depths
-// the photo fit's yaw on 200 renders of other seeds errs by 1.7–2.3° instead of 2.3–2.9° (it fell
-// short of turned views by a fifth), its pitch by 2.9–3.5° instead of 4.1–5.8° (with the jaw
-// line's weight 0.15 instead of 0.3: landmark_fit.h).
+// the photo fit's yaw on 200 renders of other seeds errs by 1.7–2.2° instead of 2.3–2.9° (it fell
+// short of turned views by a fifth), its pitch by 2.7–3.9° instead of 4.1–5.8° (with the jaw
+// line's weight 0.2 instead of 0.3: landmark_fit.h).
 inline constexpr std::array<double, 68> kDetectorDepth = {{
     0, 0, 0, 0, 0, 0, 0, 0,
     0, 0, 0, 0, 0, 0, 0, 0,
