@@ -34,8 +34,9 @@ absl::Status ValidateLandmarkEmbedding(const LandmarkEmbedding& e, int num_faces
       continue;
     }
     if (!o.allFinite() || o.norm() > kMaxLandmarkOffset) {
-      return absl::InvalidArgumentError(absl::StrFormat("%s[%d]: offset (%g, %g, %g) must be finite and at most %g long",
-                                                        field, i, o.x(), o.y(), o.z(), kMaxLandmarkOffset));
+      return absl::InvalidArgumentError(
+          absl::StrFormat("%s[%d]: offset (%g, %g, %g) must be finite and at most %g long", field, i, o.x(), o.y(),
+                          o.z(), kMaxLandmarkOffset));
     }
     const Eigen::Vector3f& b = e.bary[i];
     if (!b.allFinite() || b.minCoeff() < -1e-4f || std::abs(b.sum() - 1.0f) > 1e-4f) {

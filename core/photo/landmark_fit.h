@@ -44,7 +44,7 @@ struct LandmarkFitOptions {
   int n_expr = 14;   // leading ψ fitted
   double normalized_focal = 4.2647;  // f₀ / W (OrbitParams' default)
   bool fit_focal = true;
-  double jaw_line_weight = 0.2;  // of 0.1–0.3: the renders' pitch is best at 0.15–0.2, the astronaut's likeness worst at 0.15
+  double jaw_line_weight = 0.2;  // of 0.1–0.3: pitch on renders best at 0.15–0.2, likeness at 0.2–0.3
   double brow_weight = 1.0;         // points 17–26
   double nose_bridge_weight = 1.0;  // points 27–30
   double huber_scale = 0.03;

@@ -59,14 +59,17 @@ LandmarkModel::LandmarkModel(const HeadModel& head, const LandmarkEmbedding& emb
     pt.blend = zero();
     if (!embedding.defined(i)) continue;
     pt.defined = true;
-    for (int corner = 0; corner < 3; ++corner) {
-      add_vertex(head.faces(embedding.face[i], corner), embedding.bary[i][corner], pt.blend);
-    }
-    if (embedding.offset[i].isZero()) continue;
+    const bool on_skin = embedding.offset[i].isZero();
     pt.offset = embedding.offset[i].cast<double>();
     for (int corner = 0; corner < 3; ++corner) {
-      pt.corners.push_back(zero());
-      add_vertex(head.faces(embedding.face[i], corner), 1.0, pt.corners.back());
+      const int v = head.faces(embedding.face[i], corner);
+      pt.bary[corner] = embedding.bary[i][corner];
+      if (on_skin) {
+        add_vertex(v, pt.bary[corner], pt.blend);
+      } else {
+        pt.corners.push_back(zero());
+        add_vertex(v, 1.0, pt.corners.back());
+      }
     }
   }
 }

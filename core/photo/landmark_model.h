@@ -61,9 +61,10 @@ class LandmarkModel {
   };
   struct Point {
     bool defined = false;
-    Skinned blend;                    // Σ_k b_ik v_k
-    std::vector<Skinned> corners;     // v_0, v_1, v_2 where the point has an offset, else empty
-    Vec3d offset = Vec3d::Zero();     // o_i
+    Skinned blend;                  // Σ_k b_ik v_k, where the point has no offset
+    std::vector<Skinned> corners;   // else v_0, v_1, v_2, blended by b_ik, and o_i
+    std::array<double, 3> bary{};
+    Vec3d offset = Vec3d::Zero();
   };
 
   template <typename T>
@@ -110,14 +111,11 @@ Eigen::Matrix<T, 3, 1> LandmarkModel::Evaluate(int i, const T* shape, const T* e
   const Point& pt = points_[i];
   const Eigen::Matrix<T, 3, 3> d = AxisAngleToMatrix(jaw) - Eigen::Matrix<T, 3, 3>::Identity();
   const Eigen::Matrix<T, 3, 1> j2 = Apply(jaw_joint_, shape, expr, Eigen::Matrix<T, 3, 3>::Zero().eval());
-  Eigen::Matrix<T, 3, 1> l = Pose(pt.blend, shape, expr, d, j2, eyelids);
-  if (!pt.corners.empty()) {
-    const auto frame = TriangleFrame(Pose(pt.corners[0], shape, expr, d, j2, eyelids),
-                                     Pose(pt.corners[1], shape, expr, d, j2, eyelids),
-                                     Pose(pt.corners[2], shape, expr, d, j2, eyelids));
-    l += frame * pt.offset.cast<T>();
-  }
-  return l;
+  if (pt.corners.empty()) return Pose(pt.blend, shape, expr, d, j2, eyelids);
+  std::array<Eigen::Matrix<T, 3, 1>, 3> v;
+  for (int k = 0; k < 3; ++k) v[k] = Pose(pt.corners[k], shape, expr, d, j2, eyelids);
+  return pt.bary[0] * v[0] + pt.bary[1] * v[1] + pt.bary[2] * v[2] +
+         TriangleFrame(v[0], v[1], v[2]) * pt.offset.cast<T>();
 }
 
 template <typename T>

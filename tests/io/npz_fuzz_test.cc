@@ -52,6 +52,11 @@ HeadModel SmallModel() {
   m.r_eyelid = Points3f::Constant(kV, 3, -0.01f);
   m.masks["face"] = {0, 1, 2};
   m.masks["left_eyeball"] = {5};
+  for (int i = 0; i < kNumLandmarks; ++i) {  // the 68 landmarks, every third off the skin (lmk_offsets)
+    m.landmarks.face[i] = i % 4;
+    m.landmarks.bary[i] = Eigen::Vector3f(0.25f, 0.25f, 0.5f);
+    if (i % 3 == 0) m.landmarks.offset[i] = Eigen::Vector3f(0.001f, -0.002f, 0.004f);
+  }
   return m;
 }
 

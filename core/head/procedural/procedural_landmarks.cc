@@ -208,7 +208,8 @@ void ShiftToDetector(const Mesh& mesh, LandmarkEmbedding& e) {
       Set(e, i, i >= 36 && i <= 47 ? Nearest(mesh, p + Vec3d(dx, dy, 0)) : FrontHit(mesh, p.x() + dx, p.y() + dy));
     }
     if (kDetectorDepth[i] == 0) continue;
-    const Mat3d frame = TriangleFrame(Corner(mesh, e.face[i], 0), Corner(mesh, e.face[i], 1), Corner(mesh, e.face[i], 2));
+    const int f = e.face[i];
+    const Mat3d frame = TriangleFrame(Corner(mesh, f, 0), Corner(mesh, f, 1), Corner(mesh, f, 2));
     e.offset[i] = (frame.transpose() * Vec3d(0, 0, kDetectorDepth[i])).cast<float>();  // F_i⁻¹ = F_iᵀ
   }
 }
