@@ -1,5 +1,6 @@
 #include "core/head/landmark_embedding.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -48,20 +49,25 @@ absl::Status ValidateLandmarkEmbedding(const LandmarkEmbedding& e, int num_faces
   return absl::OkStatus();
 }
 
+Vec3d LandmarkPoint(const LandmarkEmbedding& e, const Faces3i& faces, const Points3f& vertices, int i) {
+  std::array<Vec3d, 3> corner;
+  Vec3d p = Vec3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    corner[k] = vertices.row(faces(e.face[i], k)).transpose().cast<double>();
+    p += e.bary[i][k] * corner[k];
+  }
+  if (!e.offset[i].isZero()) p += TriangleFrame(corner[0], corner[1], corner[2]) * e.offset[i].cast<double>();
+  return p;
+}
+
 Points3f LandmarkPoints(const LandmarkEmbedding& e, const Faces3i& faces, const Points3f& vertices) {
   Points3f out(kNumLandmarks, 3);
   for (int i = 0; i < kNumLandmarks; ++i) {
-    if (!e.defined(i)) {
+    if (e.defined(i)) {
+      out.row(i) = LandmarkPoint(e, faces, vertices, i).transpose().cast<float>();
+    } else {
       out.row(i).setConstant(std::numeric_limits<float>::quiet_NaN());
-      continue;
     }
-    Eigen::RowVector3f p = Eigen::RowVector3f::Zero();
-    for (int k = 0; k < 3; ++k) p += e.bary[i][k] * vertices.row(faces(e.face[i], k));
-    if (!e.offset[i].isZero()) {
-      auto corner = [&](int k) { return Vec3d(vertices.row(faces(e.face[i], k)).transpose().cast<double>()); };
-      p += (TriangleFrame(corner(0), corner(1), corner(2)) * e.offset[i].cast<double>()).transpose().cast<float>();
-    }
-    out.row(i) = p;
   }
   return out;
 }

@@ -82,6 +82,9 @@ Eigen::Matrix<T, 3, 3> TriangleFrame(const Eigen::Matrix<T, 3, 1>& a, const Eige
   return f;
 }
 
+// Landmark i (defined) on `vertices`, its offset included: Σ_k b_ik v_k + TriangleFrame(v_0, v_1, v_2)·o_i.
+Vec3d LandmarkPoint(const LandmarkEmbedding& embedding, const Faces3i& faces, const Points3f& vertices, int i);
+
 // [68, 3]: the landmarks on `vertices` (any [V, 3] positions of the model: template, shaped,
 // posed), offsets included. Rows of points the embedding does not define are NaN. `embedding`
 // must be valid for `faces`, and `faces` for `vertices`.

@@ -12,17 +12,6 @@ Vec2d ProjectPoint(const Camera& camera, const Vec3d& world) {
   return Vec2d(camera.fx * c.x() / c.z() + camera.cx, camera.fy * c.y() / c.z() + camera.cy);
 }
 
-Vec3d EmbeddedPoint(const LandmarkEmbedding& e, const Faces3i& faces, const Points3f& vertices, int i) {
-  std::array<Vec3d, 3> corner;
-  Vec3d p = Vec3d::Zero();
-  for (int k = 0; k < 3; ++k) {
-    corner[k] = vertices.row(faces(e.face[i], k)).transpose().cast<double>();
-    p += e.bary[i][k] * corner[k];
-  }
-  if (!e.offset[i].isZero()) p += TriangleFrame(corner[0], corner[1], corner[2]) * e.offset[i].cast<double>();
-  return p;
-}
-
 }  // namespace
 
 JawContour::JawContour(const HeadModel& head)
@@ -39,7 +28,7 @@ JawContour::JawContour(const HeadModel& head)
   if (face == head.masks.end()) return;
   for (int i = 0; i < 17; ++i) {
     if (!IsCheekPoint(i) || !head.landmarks.defined(i)) continue;
-    const Vec3d rest = EmbeddedPoint(head.landmarks, head.faces, head.v_template, i);
+    const Vec3d rest = LandmarkPoint(head.landmarks, head.faces, head.v_template, i);
     for (int v : face->second) {
       const Vec3d p = head.v_template.row(v).transpose().cast<double>();
       const bool same_side = p.x() * rest.x() > 0 && std::abs(p.x()) <= std::abs(rest.x());
@@ -54,14 +43,14 @@ LandmarkEmbedding JawContour::Rebind(const LandmarkEmbedding& embedding, const P
   if (!embedding.defined(27) || !embedding.defined(8)) return out;
   // The face's horizontal image axis: perpendicular to the nose bridge → chin line.
   const Faces3i& faces = faces_;
-  const Vec2d top = ProjectPoint(camera, EmbeddedPoint(embedding, faces, vertices, 27));
-  const Vec2d chin = ProjectPoint(camera, EmbeddedPoint(embedding, faces, vertices, 8));
+  const Vec2d top = ProjectPoint(camera, LandmarkPoint(embedding, faces, vertices, 27));
+  const Vec2d chin = ProjectPoint(camera, LandmarkPoint(embedding, faces, vertices, 8));
   const Vec2d down = (chin - top).normalized();
   const Vec2d axis(-down.y(), down.x());
   const Vec2d centre = 0.5 * (top + chin);
   for (int i = 0; i < 17; ++i) {
     if (bands_[i].empty()) continue;
-    const double embedded = axis.dot(ProjectPoint(camera, EmbeddedPoint(embedding, faces, vertices, i)) - centre);
+    const double embedded = axis.dot(ProjectPoint(camera, LandmarkPoint(embedding, faces, vertices, i)) - centre);
     const double side = embedded >= 0 ? 1 : -1;
     double best = side * embedded;  // the embedded point stays unless a candidate lies further out
     int best_vertex = -1;

@@ -55,22 +55,22 @@ LandmarkModel::LandmarkModel(const HeadModel& head, const LandmarkEmbedding& emb
   };
 
   for (int i = 0; i < kNumLandmarks; ++i) {
-    Point& pt = points_[i];
-    pt.blend = zero();
     if (!embedding.defined(i)) continue;
-    pt.defined = true;
-    const bool on_skin = embedding.offset[i].isZero();
-    pt.offset = embedding.offset[i].cast<double>();
-    for (int corner = 0; corner < 3; ++corner) {
-      const int v = head.faces(embedding.face[i], corner);
-      pt.bary[corner] = embedding.bary[i][corner];
-      if (on_skin) {
-        add_vertex(v, pt.bary[corner], pt.blend);
-      } else {
-        pt.corners.push_back(zero());
-        add_vertex(v, 1.0, pt.corners.back());
-      }
+    auto vertex = [&](int corner) { return head.faces(embedding.face[i], corner); };
+    if (embedding.offset[i].isZero()) {
+      Skinned blend = zero();
+      for (int corner = 0; corner < 3; ++corner) add_vertex(vertex(corner), embedding.bary[i][corner], blend);
+      points_[i] = std::move(blend);
+      continue;
     }
+    OffSurface off;
+    off.bary = embedding.bary[i].cast<double>();
+    off.offset = embedding.offset[i].cast<double>();
+    for (int corner = 0; corner < 3; ++corner) {
+      off.corners[corner] = zero();
+      add_vertex(vertex(corner), 1.0, off.corners[corner]);
+    }
+    points_[i] = std::move(off);
   }
 }
 

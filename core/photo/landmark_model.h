@@ -24,7 +24,7 @@
 
 #include <array>
 #include <cmath>
-#include <vector>
+#include <variant>
 
 #include "core/head/head_model.h"
 #include "core/util/math.h"
@@ -40,9 +40,9 @@ class LandmarkModel {
 
   int n_shape() const { return n_shape_; }
   int n_expr() const { return n_expr_; }
-  bool defined(int i) const { return points_[i].defined; }
+  bool defined(int i) const { return !std::holds_alternative<std::monostate>(points_[i]); }
 
-  // Landmark i for β = shape[0..n_shape), ψ = expr[0..n_expr), θ₂ = jaw[0..3), e = eyelids[0..2).
+  // Landmark i (defined(i)) for β = shape[0..n_shape), ψ = expr[0..n_expr), θ₂ = jaw[0..3), e = eyelids[0..2).
   template <typename T>
   Eigen::Matrix<T, 3, 1> Evaluate(int i, const T* shape, const T* expr, const T* jaw, const T* eyelids) const;
 
@@ -59,13 +59,14 @@ class LandmarkModel {
     double w = 0;
     Vec3d eyelid_left = Vec3d::Zero(), eyelid_right = Vec3d::Zero();
   };
-  struct Point {
-    bool defined = false;
-    Skinned blend;                  // Σ_k b_ik v_k, where the point has no offset
-    std::vector<Skinned> corners;   // else v_0, v_1, v_2, blended by b_ik, and o_i
-    std::array<double, 3> bary{};
+  // A point off the surface: its triangle's posed corners v_0, v_1, v_2, blended by b_ik, and o_i.
+  struct OffSurface {
+    std::array<Skinned, 3> corners;
+    Vec3d bary = Vec3d::Zero();
     Vec3d offset = Vec3d::Zero();
   };
+  // Nothing for a point the embedding leaves undefined, Σ_k b_ik v_k for one on the skin.
+  using Point = std::variant<std::monostate, Skinned, OffSurface>;
 
   template <typename T>
   Eigen::Matrix<T, 3, 1> Apply(const Affine& a, const T* shape, const T* expr, const Eigen::Matrix<T, 3, 3>& d) const;
@@ -111,11 +112,12 @@ Eigen::Matrix<T, 3, 1> LandmarkModel::Evaluate(int i, const T* shape, const T* e
   const Point& pt = points_[i];
   const Eigen::Matrix<T, 3, 3> d = AxisAngleToMatrix(jaw) - Eigen::Matrix<T, 3, 3>::Identity();
   const Eigen::Matrix<T, 3, 1> j2 = Apply(jaw_joint_, shape, expr, Eigen::Matrix<T, 3, 3>::Zero().eval());
-  if (pt.corners.empty()) return Pose(pt.blend, shape, expr, d, j2, eyelids);
+  const auto* off = std::get_if<OffSurface>(&pt);
+  if (off == nullptr) return Pose(std::get<Skinned>(pt), shape, expr, d, j2, eyelids);
   std::array<Eigen::Matrix<T, 3, 1>, 3> v;
-  for (int k = 0; k < 3; ++k) v[k] = Pose(pt.corners[k], shape, expr, d, j2, eyelids);
-  return pt.bary[0] * v[0] + pt.bary[1] * v[1] + pt.bary[2] * v[2] +
-         TriangleFrame(v[0], v[1], v[2]) * pt.offset.cast<T>();
+  for (int k = 0; k < 3; ++k) v[k] = Pose(off->corners[k], shape, expr, d, j2, eyelids);
+  return off->bary[0] * v[0] + off->bary[1] * v[1] + off->bary[2] * v[2] +
+         TriangleFrame(v[0], v[1], v[2]) * off->offset.cast<T>();
 }
 
 template <typename T>
