@@ -30,8 +30,9 @@ namespace gaia {
 // hair over its forehead where the photo shows some (WithPhotoAppearance); 5: skin's white
 // specular sheen, teeth that no longer show through the chin, lips that no drawn shape crosses
 // or parts, eyeballs that no drawn shape pushes through the shut lids; 6: shut lids that cover
-// the eye (the folded lid skin sized for the shut lid, turned and relit as it closes).
-inline constexpr int kProceduralGeneratorVersion = 6;
+// the eye (the folded lid skin sized for the shut lid, turned and relit as it closes); 7: hair
+// strands that run away from the crown, band-limited to the texel spacing (no rings round it).
+inline constexpr int kProceduralGeneratorVersion = 7;
 inline constexpr int kNeuralGeneratorVersion = 1;
 
 class AvatarRuntime {

@@ -177,6 +177,7 @@ absl::StatusOr<GeneratedIdentity> ProceduralGenerator::GenerateIdentity(const Id
       texel.normal = surface.normal[g];
       texel.tangent = surface.tangent[g];
       texel.occlusion = occlusion_[g];
+      texel.spacing = surface.spacing[g];
       PaintedGaussian paint = painter.Paint(texel);
       paint.albedo *= 1.0f + 0.2f * traits.age * traits.age * rest_crease[g];
       const Vec2f spacing = shut_lid_[g] ? TexelSpacing(head, b, shut, g) : surface.spacing[g];

@@ -43,15 +43,15 @@ TEST(IdentityId, IsPinned) {
   // SHA-256 of the fingerprint, "\n" and the canonical spec (the literal is Python's hashlib's).
   EXPECT_EQ(IdentityId(std::string(64, 'a'), spec), "0a5e18b0c57ca8036d38d74ff9a6e9876be3cc697184c13f842e3e22874277a6");
   // What a release gaia-server answers CreateIdentity{seed: 3, shape: [0.5, -0.25]} with, for the
-  // embedded procedural head (generator version 6, its landmark embedding included) at the default --uv-resolution 256.
+  // embedded procedural head (generator version 7, its landmark embedding included) at the default --uv-resolution 256.
   // The head's floats depend on FMA contraction, which gcc does at the release -O3 and not at
   // the sanitizer builds' -O1: those
   // compute other bits (another fingerprint, as -O3 -ffp-contract=off does), so every id
   // differs there, and the pin holds for release (NDEBUG) builds.
   const std::string fp = ModelFingerprint(*ProceduralHeadShared(), "procedural", kProceduralGeneratorVersion, 256);
 #ifdef NDEBUG
-  EXPECT_EQ(fp, "a3e3b4423bcb9437d3b9ca8dbb4bfb9d0909af3098ea1083a0b28a245a789ed6");
-  EXPECT_EQ(IdentityId(fp, spec), "01252370c0f1c47b46656b64494c824a341dc9aa10c312fec113294b1ca1feb0");
+  EXPECT_EQ(fp, "d92d5689bf7939592b7db75debed7466e2c6dd7224c473fb56b9219693f257f6");
+  EXPECT_EQ(IdentityId(fp, spec), "329a8912471246dcc27c96e0982ef43dc6db3a421c67d4ce58066798869fecbd");
 #endif
 }
 

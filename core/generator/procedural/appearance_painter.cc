@@ -39,6 +39,7 @@ AppearancePainter::AppearancePainter(const FaceAnchors& anchors, const IdentityT
     : anchors_(anchors), traits_(traits), noise_(traits.noise_seed) {
   head_centre_ = Vec3f(anchors.origin.x(), anchors.origin.y(), anchors.ears.z());
   crown_ = anchors.ears + Vec3f(0, 1.5f, -0.5f) * anchors.unit;
+  crown_axis_ = Vec3f(0, 1.5f, -0.5f).normalized();
 }
 
 PaintedGaussian AppearancePainter::Paint(const TexelSample& texel) const {
@@ -219,6 +220,40 @@ float AppearancePainter::HairlineHeight(float azimuth, const Vec3f& p) const {
   return Knots(knots, azimuth) + 0.06f * noise_.At(p * 180.0f);
 }
 
+float AppearancePainter::Strands(const Vec3f& p, float spacing) const {
+  // Strands run away from the crown: noise on the direction round the crown's axis (so it
+  // varies across the strands) and 0.08 × the distance r from the crown (hardly along them).
+  // Round the crown at a frequency A, the strands are r/A wide; A doubles with r in steps
+  // (rings of radius r_j = 2^j·r₀, A_j = f·r_j, cross-faded in log r, as hair divides), so they
+  // stay 1/(2f) to 2/f wide, and they fade out within r₀ of the crown, where they converge.
+  // Each octave f is kept only where the texels resolve its finest period, 1/(2f): at least two
+  // texels in full (f·spacing ≤ 0.25), faded out by 0.5; finer would alias.
+  const Vec3f d = p - crown_;
+  const Vec3f round = d - crown_axis_ * crown_axis_.dot(d);
+  if (round.norm() < 1e-6f) return 0.0f;
+  const Vec2f direction = Vec2f(round.x(), round.dot(crown_axis_.cross(Vec3f::UnitX()))).normalized();
+  const float r0 = 0.25f * anchors_.unit;
+  const float r = d.norm();
+  const float level = std::log2(std::max(r, r0) / r0);
+  const int k = static_cast<int>(level);
+  const float t = level - static_cast<float>(k);
+  float sum = 0, weight = 0;
+  float f = 600.0f;
+  for (int octave = 0; octave < 4; ++octave, f *= 0.5f) {
+    const float w = 1.0f - SmoothStep(0.25f, 0.5f, f * spacing);
+    if (w <= 0) continue;
+    float n = 0;
+    for (int j = k; j <= k + 1; ++j) {
+      const float across = f * r0 * std::exp2(static_cast<float>(j));
+      const float z = 0.08f * f * r + 17.0f * static_cast<float>(octave) + 31.0f * static_cast<float>(j);
+      n += (j == k ? 1.0f - t : t) * noise_.At(Vec3f(across * direction.x(), across * direction.y(), z));
+    }
+    sum += w * n;
+    weight += w;
+  }
+  return weight > 0 ? SmoothStep(0.5f * r0, r0, r) * sum / weight : 0.0f;
+}
+
 void AppearancePainter::PaintHair(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const {
   const Vec3f& p = texel.template_position;
   const float azimuth = std::abs(std::atan2(p.x() - head_centre_.x(), p.z() - head_centre_.z()));
@@ -241,8 +276,7 @@ void AppearancePainter::PaintHair(const TexelSample& texel, const Vec3f& q, Pain
   }
   flow = TangentPart(flow, texel.normal);
   flow = flow.norm() > 1e-6f ? flow.normalized() : texel.tangent;
-  const Vec3f s = p * 600.0f;
-  const float strands = noise_.At(s - 0.92f * flow * flow.dot(s));
+  const float strands = Strands(p, std::max(texel.spacing.x(), texel.spacing.y()));
   const float sun = SmoothStep(0.4f, 1.3f, q.y());
   Vec3f hair = traits_.hair * (0.72f + 0.38f * strands) * (1.0f + 0.18f * sun);
   const bool buzz = traits_.hair_style == HairStyle::kBuzz;

@@ -41,6 +41,7 @@ struct TexelSample {
   Vec3f normal = Vec3f::UnitZ();            // of the identity's shaped surface
   Vec3f tangent = Vec3f::UnitX();
   float occlusion = 1.0f;                   // cavity term of the template, 0 … 1
+  Vec2f spacing = Vec2f::Zero();            // on the shaped surface (along u, along v), model units
 };
 
 class AppearancePainter {
@@ -53,6 +54,8 @@ class AppearancePainter {
   float LashLine(const TexelSample& texel, int eye) const;
   void PaintBrows(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const;
   void PaintHair(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const;
+  // Strand noise in [−1, 1] at p, streaked away from the crown, band-limited to `spacing`.
+  float Strands(const Vec3f& p, float spacing) const;
   float BeardCoverage(const TexelSample& texel, const Vec3f& q) const;
   void PaintBeard(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const;
   PaintedGaussian PaintEyeball(const TexelSample& texel, int eye) const;
@@ -65,6 +68,7 @@ class AppearancePainter {
   ValueNoise noise_;
   Vec3f head_centre_;   // between the ears at eye height, model units
   Vec3f crown_;         // where the hair flow starts
+  Vec3f crown_axis_;    // unit, out of the head at the crown
 };
 
 }  // namespace gaia
