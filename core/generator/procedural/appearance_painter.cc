@@ -224,10 +224,10 @@ float AppearancePainter::Strands(const Vec3f& p, float spacing) const {
   // Strands run away from the crown: noise on the direction round the crown's axis (so it
   // varies across the strands) and 0.08 × the distance r from the crown (hardly along them).
   // Round the crown at a frequency A, the strands are r/A wide; A doubles with r in steps
-  // (rings of radius r_j = 2^j·r₀, A_j = f·r_j, cross-faded in log r, as hair divides), so they
-  // stay 1/(2f) to 2/f wide, and they fade out within r₀ of the crown, where they converge.
-  // Each octave f is kept only where the texels resolve its finest period, 1/(2f): at least two
-  // texels in full (f·spacing ≤ 0.25), faded out by 0.5; finer would alias.
+  // (rings of radius r_j = 2^j·r₀, A_j = f·r_j, cross-faded in log r, as hair divides), so that
+  // octave f's strands stay 1/(2f) to 2/f wide; they fade out within r₀ of the crown, where
+  // they converge. Each term is kept only where the texels resolve its width r/A_j: at least
+  // two texels in full, faded out at one; finer would alias.
   const Vec3f d = p - crown_;
   const Vec3f round = d - crown_axis_ * crown_axis_.dot(d);
   if (round.norm() < 1e-6f) return 0.0f;
@@ -240,18 +240,17 @@ float AppearancePainter::Strands(const Vec3f& p, float spacing) const {
   float sum = 0, weight = 0;
   float f = 600.0f;
   for (int octave = 0; octave < 4; ++octave, f *= 0.5f) {
-    const float w = 1.0f - SmoothStep(0.25f, 0.5f, f * spacing);
-    if (w <= 0) continue;
-    float n = 0;
     for (int j = k; j <= k + 1; ++j) {
       const float across = f * r0 * std::exp2(static_cast<float>(j));
+      const float w = (j == k ? 1.0f - t : t) * (1.0f - SmoothStep(0.5f, 1.0f, spacing * across / r));
+      if (w <= 0) continue;
       const float z = 0.08f * f * r + 17.0f * static_cast<float>(octave) + 31.0f * static_cast<float>(j);
-      n += (j == k ? 1.0f - t : t) * noise_.At(Vec3f(across * direction.x(), across * direction.y(), z));
+      sum += w * noise_.At(Vec3f(across * direction.x(), across * direction.y(), z));
+      weight += w;
     }
-    sum += w * n;
-    weight += w;
   }
-  return weight > 0 ? SmoothStep(0.5f * r0, r0, r) * sum / weight : 0.0f;
+  // Normalized while a term's worth resolves, fading out with the last one.
+  return SmoothStep(0.5f * r0, r0, r) * sum / std::max(weight, 1.0f);
 }
 
 void AppearancePainter::PaintHair(const TexelSample& texel, const Vec3f& q, PaintedGaussian& out) const {
