@@ -38,8 +38,9 @@ float BrowCentre(float t, float arch) {
 AppearancePainter::AppearancePainter(const FaceAnchors& anchors, const IdentityTraits& traits)
     : anchors_(anchors), traits_(traits), noise_(traits.noise_seed) {
   head_centre_ = Vec3f(anchors.origin.x(), anchors.origin.y(), anchors.ears.z());
-  crown_ = anchors.ears + Vec3f(0, 1.5f, -0.5f) * anchors.unit;
-  crown_axis_ = Vec3f(0, 1.5f, -0.5f).normalized();
+  const Vec3f crown_from_ears(0, 1.5f, -0.5f);  // in units
+  crown_ = anchors.ears + crown_from_ears * anchors.unit;
+  crown_axis_ = crown_from_ears.normalized();
 }
 
 PaintedGaussian AppearancePainter::Paint(const TexelSample& texel) const {

@@ -50,11 +50,12 @@ struct Fixture {
     t.spacing = Vec2f::Constant(spacing);
     return Luminance(painter.Paint(t).albedo);
   }
-  // The strands' share of the luminance: texels 2 cm apart resolve no strands (the coarsest
-  // has a period of 1/(2·75) ≈ 6.7 mm), and spacing changes nothing else.
+  // The strands' share of the luminance: texels 10 cm apart resolve no strands (the widest
+  // are 2/75 ≈ 2.7 cm wide), and the spacing changes nothing else.
   float StrandsAt(const TexelSample& t, float spacing) const {
-    return LuminanceAt(t, spacing) - LuminanceAt(t, 0.02f);
+    return LuminanceAt(t, spacing) - LuminanceAt(t, kNoStrands);
   }
+  static constexpr float kNoStrands = 0.1f;
   // Mean |Δ value(at(s))| between consecutive points `step` apart in arc length s, or with
   // `second`, of the second differences (which a slow, smooth trend doesn't reach).
   template <typename Path, typename Value>
@@ -93,12 +94,12 @@ TEST(HairStrands, KeepOnlyTheDetailTheTexelsResolve) {
   const float ring = f.scalp.radius * std::sin(0.5f);
   const float step = 0.0005f;
   // The same path round the crown at 0.5 mm steps, painted for texels of various spacings: the
-  // finer the texels, the finer the strands; texels 2 cm apart keep only the hair's smooth shading.
+  // finer the texels, the finer the strands; texels 10 cm apart keep only the hair's smooth shading.
   auto detail = [&](float spacing) {
     return Fixture::MeanStep([&](float s) { return f.scalp.At(0.5f, 1.0f + s / ring); },
                              [&](const TexelSample& t) { return f.LuminanceAt(t, spacing); }, step, 60);
   };
-  const float fine = detail(0.0004f), medium = detail(0.003f), none = detail(0.02f);
+  const float fine = detail(0.0004f), medium = detail(0.003f), none = detail(Fixture::kNoStrands);
   EXPECT_GT(fine, 1.5f * medium);
   EXPECT_LT(none, 0.05f * medium);
 }
