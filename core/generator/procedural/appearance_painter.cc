@@ -41,6 +41,7 @@ AppearancePainter::AppearancePainter(const FaceAnchors& anchors, const IdentityT
   const Vec3f crown_from_ears(0, 1.5f, -0.5f);  // in units
   crown_ = anchors.ears + crown_from_ears * anchors.unit;
   crown_axis_ = crown_from_ears.normalized();
+  crown_side_ = crown_axis_.cross(Vec3f::UnitX());
 }
 
 PaintedGaussian AppearancePainter::Paint(const TexelSample& texel) const {
@@ -232,7 +233,7 @@ float AppearancePainter::Strands(const Vec3f& p, float spacing) const {
   const Vec3f d = p - crown_;
   const Vec3f round = d - crown_axis_ * crown_axis_.dot(d);
   if (round.norm() < 1e-6f) return 0.0f;
-  const Vec2f direction = Vec2f(round.x(), round.dot(crown_axis_.cross(Vec3f::UnitX()))).normalized();
+  const Vec2f direction = Vec2f(round.x(), round.dot(crown_side_)).normalized();
   const float r0 = 0.25f * anchors_.unit;
   const float r = d.norm();
   const float level = std::log2(std::max(r, r0) / r0);

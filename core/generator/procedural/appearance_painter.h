@@ -69,6 +69,7 @@ class AppearancePainter {
   Vec3f head_centre_;   // between the ears at eye height, model units
   Vec3f crown_;         // where the hair flow starts
   Vec3f crown_axis_;    // unit, out of the head at the crown
+  Vec3f crown_side_;    // unit, ⟂ the axis and +x: with +x, the plane round the crown (Strands)
 };
 
 }  // namespace gaia
